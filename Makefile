@@ -1,0 +1,26 @@
+# Every target starts from nothing: it creates .venv and installs the project with constraints.txt.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(PY) -m pip install --constraint constraints.txt
+STAMP := $(VENV)/.installed
+
+.PHONY: test demo bench soak clean
+
+$(STAMP): pyproject.toml constraints.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) --upgrade pip
+	$(PIP) -e ".[sb3,dev]"
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest -q -n 2
+
+demo: $(STAMP)
+	$(PY) -m baselines.demo
+
+bench: $(STAMP)
+	$(PY) -m baselines.bench
+
+clean:
+	rm -rf $(VENV) .pytest_cache

@@ -1,0 +1,128 @@
+"""Right-hand side of the arm's ODE: two-link Lagrange dynamics driven by four muscles (paper eqs. 1-5).
+
+State of one arm, shape (N_STATE,):
+    [theta1, theta2 (rad), omega1, omega2 (rad/s), pA, pB, pC, pD (Pa abs), air (kg drawn from supply)]
+
+Input of one arm, shape (N_INPUT,), held constant over a substep:
+    valve mode (MODE_VALVES):     [in_A, out_A, in_B, out_B, in_C, out_C, in_D, out_D] in {0, 1}
+    pressure mode (MODE_PRESSURE): [pA_ref, pB_ref, pC_ref, pD_ref (Pa abs), unused x4]
+
+Arm (DESIGN 3.3): M(q) q'' + C(q, q') q' + G(q) = Q with uniform-rod links, gravity along -y,
+Q_k = -sum_i F_i dh_i/dtheta_k (paper eq. 4 with pulleys) + spring on joint 1 + joint damping + end stops.
+Pressure (paper eq. 1, isothermal): dp/dt = (R_s T (m_in - m_out) - p dV/dt) / V.
+Pressure mode (paper eqs. 7-8): a proportional valve with first-order lag, dp/dt = (p_ref - p) / tau;
+with tau = 0 the integrator sets p = p_ref at the command and dp/dt = 0 (the paper's ideal case).
+"""
+
+from __future__ import annotations
+
+import math
+
+from .jit import kernel
+
+from . import muscle
+from .params import (I_B1, I_B2, I_B_STOP, I_G, I_I1, I_I2, I_K_PRE, I_K_SPRING, I_K_STOP, I_L1, I_LC1,
+                     I_LC2, I_M1, I_M2, I_P_ATM, I_P_SUPPLY, I_RT, I_TAU_P, I_TH_MAX1, I_TH_MAX2,
+                     I_TH_MIN1, I_TH_MIN2)
+from .valve import mass_flow
+
+X_THETA1, X_THETA2, X_OMEGA1, X_OMEGA2 = 0, 1, 2, 3
+X_P = 4  # pressures of A, B, C, D at X_P .. X_P + 3
+X_AIR = 8
+N_STATE = 9
+N_INPUT = 8
+MODE_VALVES, MODE_PRESSURE = 0, 1
+
+
+@kernel
+def end_stop_torque(theta, omega, lo, hi, P):
+    """Torque [N m] of a stiff end stop at joint limits [lo, hi] rad (Hunt-Crossley contact).
+
+    With penetration d >= 0: torque = -d (k + lambda omega) toward the range, never pulling. The
+    damping grows with d, so the torque is continuous at first contact (no jump for the integrator).
+    """
+    if theta > hi:
+        t = -(theta - hi) * (P[I_K_STOP] + P[I_B_STOP] * omega)
+        return t if t < 0.0 else 0.0
+    if theta < lo:
+        t = (lo - theta) * (P[I_K_STOP] - P[I_B_STOP] * omega)
+        return t if t > 0.0 else 0.0
+    return 0.0
+
+
+@kernel
+def gravity_torques(cos1, cos12, P):
+    """Gravity terms G(q) [N m] of the two-link arm (gravity along -y), from cos(theta1), cos(theta1+theta2)."""
+    g = P[I_G]
+    g2 = P[I_M2] * P[I_LC2] * g * cos12
+    g1 = (P[I_M1] * P[I_LC1] + P[I_M2] * P[I_L1]) * g * cos1 + g2
+    return g1, g2
+
+
+@kernel
+def spring_torque(theta1, P):
+    """Torque [N m] of the preloaded torsion spring K on joint 1."""
+    return P[I_K_PRE] - P[I_K_SPRING] * theta1
+
+
+@kernel
+def mass_matrix(cos2, P):
+    """Entries m11, m12, m22 [kg m^2] of the symmetric mass matrix M(q), from cos(theta2)."""
+    m2, l1, lc2 = P[I_M2], P[I_L1], P[I_LC2]
+    m22 = P[I_I2] + m2 * lc2 * lc2
+    m12 = m22 + m2 * l1 * lc2 * cos2
+    m11 = P[I_I1] + P[I_M1] * P[I_LC1] ** 2 + m2 * l1 * l1 + m12 + m2 * l1 * lc2 * cos2
+    return m11, m12, m22
+
+
+@kernel
+def rhs(x, u, mode, P, dx):
+    """Write dx/dt (N_STATE,) of one arm at state x under input u (see module docstring) into dx."""
+    th1, th2, w1, w2 = x[X_THETA1], x[X_THETA2], x[X_OMEGA1], x[X_OMEGA2]
+    rt = P[I_RT]
+    tau1 = 0.0
+    tau2 = 0.0
+    air = 0.0
+    for i in range(4):
+        dh_dth = muscle.length_rate_per_joint_rate(i, P)
+        hdot = dh_dth * (w2 if i < 2 else w1)
+        v, dv_dh = muscle.geometry(muscle.length(i, th1, th2, P), P)
+        p = x[X_P + i]
+        f = muscle.force(p, dv_dh, hdot, P)
+        if i < 2:
+            tau2 -= f * dh_dth
+        else:
+            tau1 -= f * dh_dth
+        vdot = dv_dh * hdot
+        if mode == MODE_VALVES:
+            m_net = 0.0
+            if u[2 * i] != 0.0:
+                m_in = u[2 * i] * mass_flow(P[I_P_SUPPLY], p, P)
+                m_net += m_in
+                air += m_in
+            if u[2 * i + 1] != 0.0:
+                m_net -= u[2 * i + 1] * mass_flow(p, P[I_P_ATM], P)
+            dp = (rt * m_net - p * vdot) / v
+        else:
+            tau_p = P[I_TAU_P]
+            dp = (u[i] - p) / tau_p if tau_p > 0.0 else 0.0
+            dm = (dp * v + p * vdot) / rt
+            air += dm if dm > 0.0 else 0.0
+        dx[X_P + i] = dp
+    cos1 = math.cos(th1)
+    cos2 = math.cos(th2)
+    sin2 = math.sin(th2)
+    cos12 = cos1 * cos2 - math.sin(th1) * sin2
+    g1, g2 = gravity_torques(cos1, cos12, P)
+    q1 = tau1 + spring_torque(th1, P) - P[I_B1] * w1 + end_stop_torque(th1, w1, P[I_TH_MIN1], P[I_TH_MAX1], P)
+    q2 = tau2 - P[I_B2] * w2 + end_stop_torque(th2, w2, P[I_TH_MIN2], P[I_TH_MAX2], P)
+    hh = P[I_M2] * P[I_L1] * P[I_LC2] * sin2
+    r1 = q1 + hh * (2.0 * w1 * w2 + w2 * w2) - g1
+    r2 = q2 - hh * w1 * w1 - g2
+    m11, m12, m22 = mass_matrix(cos2, P)
+    inv_det = 1.0 / (m11 * m22 - m12 * m12)
+    dx[X_THETA1] = w1
+    dx[X_THETA2] = w2
+    dx[X_OMEGA1] = (m22 * r1 - m12 * r2) * inv_det
+    dx[X_OMEGA2] = (m11 * r2 - m12 * r1) * inv_det
+    dx[X_AIR] = air

@@ -1,0 +1,73 @@
+"""Fixed-step RK4 over a batch of arms: the simulator's hot loop (numba, serial and parallel builds).
+
+One call advances every arm by one control period of ``n_sub`` substeps of ``dt`` seconds. The input is
+constant inside a substep, so the right-hand side is smooth there (DESIGN 3.5). A command takes effect
+at substep ``switch[i]`` of arm i (0 = at once): substeps before it still use ``u_old[i]``. That is how
+a valve dead time shorter than a control period is modelled.
+
+Both builds compile the same Python function; ``step_parallel`` spreads arms over the cores with prange,
+and every arm's arithmetic is identical in both, so their results are bit-identical.
+"""
+
+from __future__ import annotations
+
+from numba import prange
+
+from .jit import kernel, parallel_kernel
+
+from .dynamics import MODE_PRESSURE, N_STATE, X_AIR, X_P, rhs
+from .muscle import geometry, length
+from .params import I_RT, I_TAU_P
+
+
+@kernel
+def _apply_pressure_command(x, u, P):
+    """Ideal proportional valves (tau = 0): set the pressures to u[:4] and book the air drawn [kg]."""
+    for i in range(4):
+        dp = u[i] - x[X_P + i]
+        if dp > 0.0:
+            h = length(i, x[0], x[1], P)
+            x[X_AIR] += dp * geometry(h, P)[0] / P[I_RT]
+        x[X_P + i] = u[i]
+
+
+@kernel
+def rk4_substep(x, u, mode, P, dt, k1, k2, k3, k4, xt):
+    """Advance one arm's state x (N_STATE,) in place by one RK4 step of dt [s]; k*, xt are scratch."""
+    rhs(x, u, mode, P, k1)
+    for j in range(N_STATE):
+        xt[j] = x[j] + 0.5 * dt * k1[j]
+    rhs(xt, u, mode, P, k2)
+    for j in range(N_STATE):
+        xt[j] = x[j] + 0.5 * dt * k2[j]
+    rhs(xt, u, mode, P, k3)
+    for j in range(N_STATE):
+        xt[j] = x[j] + dt * k3[j]
+    rhs(xt, u, mode, P, k4)
+    for j in range(N_STATE):
+        x[j] += dt / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
+
+
+def _step_batch(x, u_old, u_new, switch, P, mode, dt, n_sub, scratch):
+    """Advance all arms by n_sub RK4 substeps of dt [s].
+
+    x: (N, N_STATE) float64, updated in place. u_old, u_new: (N, N_INPUT) float64 inputs before and from
+    substep switch[i] on. switch: (N,) int64 in [0, n_sub]. P: (N, N_PARAMS) float64 packed parameters.
+    mode: MODE_VALVES or MODE_PRESSURE. scratch: (N, 5, N_STATE) float64 work space (no allocation in
+    the loop, which would serialise the threads on the allocator).
+    """
+    n = x.shape[0]
+    for i in prange(n):
+        w = scratch[i]
+        xi = x[i]
+        pi = P[i]
+        ideal = mode == MODE_PRESSURE and pi[I_TAU_P] <= 0.0
+        for s in range(n_sub):
+            u = u_old[i] if s < switch[i] else u_new[i]
+            if ideal and (s == 0 or s == switch[i]):
+                _apply_pressure_command(xi, u, pi)
+            rk4_substep(xi, u, mode, pi, dt, w[0], w[1], w[2], w[3], w[4])
+
+
+step_serial = kernel(_step_batch)
+step_parallel = parallel_kernel(_step_batch)

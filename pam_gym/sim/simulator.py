@@ -1,0 +1,69 @@
+"""A batch of N arms stepped together: the one code path for a single env (N = 1) and a vector env.
+
+``ArmBatch`` owns the state matrix (N, N_STATE) and the packed parameters (N, N_PARAMS), and advances
+all arms by one control period per :meth:`ArmBatch.step` call with the numba kernel of
+:mod:`pam_gym.sim.integrator`. Batches of at least ``PARALLEL_MIN_ARMS`` arms use the parallel build.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .dynamics import MODE_PRESSURE, MODE_VALVES, N_INPUT, N_STATE
+from .integrator import step_parallel, step_serial
+from .params import N_PARAMS
+
+#: Physics step [s]. RK4 at 1 ms keeps the angle error against a tight scipy reference (DOP853,
+#: rtol 1e-12) below 1e-9 rad over 1 s of random valve commands, three orders under the 1e-6 rad bound
+#: (tests/test_integrator.py); halving it changes nothing that matters and halves the speed.
+DEFAULT_DT_S = 1.0e-3
+#: Below this many arms the serial kernel is faster than spreading work over threads.
+PARALLEL_MIN_ARMS = 64
+MODES = {"valves": MODE_VALVES, "pressure": MODE_PRESSURE}
+
+
+class ArmBatch:
+    """State and parameters of N arms, advanced one control period at a time.
+
+    Args:
+        params: packed parameters, shape (N, N_PARAMS) float64 (rows from :func:`pam_gym.sim.params.pack`).
+        mode: "valves" (inputs are valve bits) or "pressure" (inputs are reference pressures, Pa abs).
+        control_period_s: time [s] one :meth:`step` advances; a whole number of ``dt_s`` substeps.
+        dt_s: physics step [s].
+        parallel: force the parallel (True) or serial (False) kernel; None picks by batch size.
+    """
+
+    def __init__(self, params: np.ndarray, mode: str, control_period_s: float,
+                 dt_s: float = DEFAULT_DT_S, parallel: bool | None = None) -> None:
+        params = np.ascontiguousarray(params, dtype=np.float64)
+        if params.ndim != 2 or params.shape[1] != N_PARAMS or params.shape[0] < 1:
+            raise ValueError(f"params must have shape (N, {N_PARAMS}) with N >= 1, got {params.shape}")
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {sorted(MODES)}, got {mode!r}")
+        if not (dt_s > 0 and control_period_s > 0):
+            raise ValueError(f"dt_s and control_period_s must be > 0, got {dt_s!r}, {control_period_s!r}")
+        n_sub = round(control_period_s / dt_s)
+        if n_sub < 1 or abs(n_sub * dt_s - control_period_s) > 1e-9 * control_period_s:
+            raise ValueError(f"control_period_s = {control_period_s} s is not a whole number of physics "
+                             f"steps of {dt_s} s")
+        self.params = params
+        self.n = params.shape[0]
+        self.mode = MODES[mode]
+        self.dt_s = float(dt_s)
+        self.n_sub = int(n_sub)
+        self.state = np.zeros((self.n, N_STATE))
+        self.u_old = np.zeros((self.n, N_INPUT))
+        self.switch = np.zeros(self.n, dtype=np.int64)
+        self._scratch = np.zeros((self.n, 5, N_STATE))
+        use_parallel = self.n >= PARALLEL_MIN_ARMS if parallel is None else parallel
+        self._kernel = step_parallel if use_parallel else step_serial
+
+    def step(self, u: np.ndarray) -> None:
+        """Advance every arm one control period under input u, shape (N, N_INPUT) float64.
+
+        The command of arm i takes effect at substep ``switch[i]``; before it, the previous command
+        (kept in ``u_old``) still acts. Afterwards ``u_old`` holds u.
+        """
+        self._kernel(self.state, self.u_old, u, self.switch, self.params, self.mode, self.dt_s, self.n_sub,
+                     self._scratch)
+        self.u_old[:] = u
