@@ -36,10 +36,10 @@ class FivePartition:
         Z(x)  = max(0, 1 - 2|u|).
 
     So NS, Z, PS peak (value 1) at -r/2, 0, r/2 with feet at the neighbouring peaks; their flanks between
-    the centre and +-r/2 are straight (triangles), and the flanks that meet a shoulder are 1 - shoulder.
-    At every x exactly two neighbouring sets can be non-zero and the memberships sum to 1 (partition of
-    unity); NB and PB are exactly 1 for x <= -r and x >= r. The sigmoid is evaluated as
-    (1 + tanh(k (v - c) / 2)) / 2, which cannot overflow for any slope.
+    0 and +-r/2 are straight (triangles), and the flanks that meet a shoulder are 1 - shoulder. At every
+    x at most two neighbouring sets are non-zero and the memberships sum to 1 (partition of unity); NB
+    and PB are exactly 1 for x <= -r and x >= r. The sigmoid is evaluated as (1 + tanh(k (v - c) / 2)) / 2,
+    which cannot overflow for any slope.
 
     Args:
         range_: r > 0, in the units of the variable (e.g. rad for an angle error).
@@ -52,28 +52,38 @@ class FivePartition:
 
     def __init__(self, range_: float, shoulder_centre: float = 0.75, shoulder_slope: float = 10.0) -> None:
         self.range_ = _positive_float(range_, "range_")
-        centre = float(shoulder_centre)
+        centre = _finite_float(shoulder_centre, "shoulder_centre")
         if not 0.5 < centre < 1.0:
             raise ValueError(f"shoulder_centre must lie in (0.5, 1), got {shoulder_centre!r}")
         self.shoulder_centre = centre
         self.shoulder_slope = _positive_float(shoulder_slope, "shoulder_slope")
         self.peaks = self.range_ * np.array([-1.0, -0.5, 0.0, 0.5, 1.0])
+        self._signs = np.array([-1.0, 1.0]) / self.range_
         self._half_slope = 0.5 * self.shoulder_slope
         t_low, t_high = np.tanh(self._half_slope * (np.array([0.5, 1.0]) - centre))
         self._t_low = t_low
         self._t_span = t_high - t_low
 
     def memberships(self, x: np.ndarray) -> np.ndarray:
-        """Memberships (N, 5) float64 in column order NB, NS, Z, PS, PB of x (N,) in the units of r."""
-        u = _finite_array(x, "x", ndim=1) / self.range_
-        towards = np.stack((-u, u), axis=1)  # (N, 2): signed distance towards the NB side, the PB side
-        shoulders = (np.tanh(self._half_slope * (np.clip(towards, 0.5, 1.0) - self.shoulder_centre))
-                     - self._t_low) / self._t_span
-        out = np.empty((u.size, 5))
-        out[:, 0::4] = shoulders
-        out[:, 1::2] = np.maximum(0.0, np.minimum(2.0 * towards, 1.0 - shoulders))
-        out[:, 2] = np.maximum(0.0, 1.0 - 2.0 * np.abs(u))
-        return out
+        """Memberships (N, 5) float64, columns NB, NS, Z, PS, PB, of x (N,) in the units of r.
+
+        The result is a transposed view of a (5, N) array: batch-last buffers keep every numpy loop
+        long, and the inference classes below read them without a copy.
+        """
+        towards = np.multiply.outer(self._signs, _finite_array(x, "x", ndim=1))  # (2, N): -x/r, x/r
+        shoulders = np.clip(towards, 0.5, 1.0)  # becomes NB, PB
+        shoulders -= self.shoulder_centre
+        shoulders *= self._half_slope
+        np.tanh(shoulders, out=shoulders)
+        shoulders -= self._t_low
+        shoulders /= self._t_span
+        out = np.empty((5, towards.shape[1]))
+        out[0::4] = shoulders
+        inner = np.minimum(2.0 * towards, 1.0 - shoulders, out=out[1::2])  # NS, PS
+        np.maximum(inner, 0.0, out=inner)
+        zero = np.subtract(1.0, np.abs(inner[1] - inner[0]), out=out[2])  # 1 - 2|x|/r where |x| < r/2
+        np.maximum(zero, 0.0, out=zero)
+        return out.T
 
 
 def rule_strengths(mu_row: np.ndarray, mu_col: np.ndarray, and_op: str = "min") -> np.ndarray:
@@ -82,16 +92,17 @@ def rule_strengths(mu_row: np.ndarray, mu_col: np.ndarray, and_op: str = "min") 
     Args:
         mu_row, mu_col: memberships (N, 5) of the two inputs (e.g. error e, error rate e_dot).
         and_op: "min" (Mamdani's AND, default) or "product".
+
+    Returns a transposed view of a (5, 5, N) array (see `FivePartition.memberships`).
     """
     if and_op not in AND_OPS:
         raise ValueError(f"and_op must be one of {AND_OPS}, got {and_op!r}")
-    mu_row = np.asarray(mu_row, dtype=np.float64)
-    mu_col = np.asarray(mu_col, dtype=np.float64)
-    if mu_row.ndim != 2 or mu_row.shape[1] != 5 or mu_col.shape != mu_row.shape:
-        raise ValueError(f"mu_row and mu_col must both have shape (N, 5), got {mu_row.shape} and {mu_col.shape}")
-    if and_op == "min":
-        return np.minimum(mu_row[:, :, None], mu_col[:, None, :])
-    return mu_row[:, :, None] * mu_col[:, None, :]
+    rows = np.asarray(mu_row, dtype=np.float64)
+    cols = np.asarray(mu_col, dtype=np.float64)
+    if rows.ndim != 2 or rows.shape[1] != 5 or cols.shape != rows.shape:
+        raise ValueError(f"mu_row and mu_col must both have shape (N, 5), got {rows.shape} and {cols.shape}")
+    combine = np.minimum if and_op == "min" else np.multiply
+    return combine(rows.T[:, None, :], cols.T[None, :, :]).transpose(2, 0, 1)
 
 
 class MamdaniInference:
@@ -101,28 +112,25 @@ class MamdaniInference:
     sampled once on `grid` = n_grid points evenly spaced over [-u_max, u_max] (u_max = output.range_).
     For strengths w (N, 5, 5) the aggregated output set on the grid is
 
-        agg(y) = max over rules of min(w_ij, mu_{table[i, j]}(y)) = max_k min(W_k, mu_k(y)),
+        agg(y) = max over rules of min(w_ij, mu_table[i,j](y)) = max_k min(W_k, mu_k(y)),
         W_k = max of w_ij over the rules concluding set k (0 if none),
 
-    and the result is its centroid, computed like skfuzzy.defuzz(grid, agg, "centroid"): agg is taken as
-    piecewise linear between grid points, so centroid = (agg @ moment_weights) / max(agg @ area_weights,
-    eps) with fixed trapezoid weights (0 where nothing fires; a partition of unity on the inputs always
-    fires some rule).
+    (the two are equal because min(., mu) is monotone), and the result is its centroid computed as
+    skfuzzy.defuzz(grid, agg, "centroid") does, with agg linear between grid points:
+    (agg @ moment_weights) / max(agg @ area_weights, eps), fixed trapezoid weights. It is 0 when
+    nothing fires, which cannot happen when both inputs' memberships are partitions of unity.
 
-    agg is not formed point by point (N x n_grid work). Between the peaks of sets k and k+1 only those two
-    output sets are non-zero, mu_k falls and mu_{k+1} rises, so agg there is max(min(W_k, mu_k),
-    min(W_{k+1}, mu_{k+1})): a plateau W_k, then mu_k, then mu_{k+1}, then a plateau W_{k+1} (some parts
-    possibly empty). The break points are found by binary search in the sampled mu's and the weighted
-    sums over each part come from prefix sums, so a call costs O(N log n_grid) and gives the grid
-    centroid up to rounding (~1e-15 relative).
+    Between the peaks of sets k and k+1 only those two output sets are non-zero, so agg is built one
+    such segment at a time from W_k and W_k+1 (3 array operations per segment, not 25 or 5).
 
     Args:
         table: (5, 5) ints in -2..2; row = set of the first input, column = set of the second.
-        output: the output partition, defining u_max and the sets' shapes.
-        n_grid: number of grid points, >= 2 (default 101: the five peaks lie on the grid).
+        output: the output partition; its range_ is u_max.
+        n_grid: number of grid points, >= 2. Default 61: the five peaks lie on the grid, and the
+            centroid differs from a 4001-point grid's by at most ~1e-3 u_max.
     """
 
-    def __init__(self, table: np.ndarray, output: FivePartition, n_grid: int = 101) -> None:
+    def __init__(self, table: np.ndarray, output: FivePartition, n_grid: int = 61) -> None:
         table = np.asarray(table)
         if table.shape != (5, 5) or not np.issubdtype(table.dtype, np.integer) or np.abs(table).max() > 2:
             raise ValueError(f"table must be a (5, 5) integer array with entries in -2..2, got {table!r}")
@@ -131,77 +139,42 @@ class MamdaniInference:
         self.table = table.copy()
         self.output = output
         self.grid = np.linspace(-output.range_, output.range_, int(n_grid))
-        self.output_memberships = output.memberships(self.grid).T  # (5, n_grid)
+        self.output_memberships = np.ascontiguousarray(output.memberships(self.grid).T)  # (5, n_grid)
+        self._weights = _centroid_weights(self.grid)  # (2, n_grid): moment, area
 
         consequent = self.table.ravel() + 2
         self._rule_order = np.argsort(consequent, kind="stable")
         self._used_sets, self._group_starts = np.unique(consequent[self._rule_order], return_index=True)
 
-        self._build_segments(_centroid_weights(self.grid))
-
-    def _build_segments(self, weights: np.ndarray) -> None:
-        """Per segment k (grid points where only sets k, k+1 can be non-zero): search keys, prefix sums."""
         mu = self.output_memberships
-        segment = np.minimum(np.argmax(mu > 0.0, axis=0), 3)  # first non-zero set, NB..PS
-        keys_falling, keys_rising, prefix, starts, prefix_starts, prefix_ends, crossings = ([] for _ in range(7))
-        n_prefix = 0
+        segment_of = np.minimum(np.argmax(mu > 0.0, axis=0), 3)  # first non-zero set: NB..PS
+        self._segments = []  # (k, grid slice, mu_k (L, 1), mu_k+1 (L, 1)) for non-empty segments
         for k in range(4):
-            points = np.flatnonzero(segment == k)
-            falling, rising = mu[k, points], mu[k + 1, points]
-            others = np.delete(mu[:, points], [k, k + 1], axis=0)
-            if (others != 0.0).any() or (np.diff(falling) > 0).any() or (np.diff(rising) < 0).any():
-                raise ValueError("output sets must form a partition with monotone flanks between peaks")
-            w = weights[points]  # (L, 2): moment, area
-            columns = np.concatenate((w, falling[:, None] * w, rising[:, None] * w), axis=1)
-            prefix.append(np.vstack((np.zeros(6), np.cumsum(columns, axis=0))))
-            # Offsets 2k keep the concatenated keys sorted, so one searchsorted serves all 4 segments.
-            keys_falling.append(2.0 * k - falling)
-            keys_rising.append(2.0 * k + rising)
-            starts.append(points[0] if points.size else int(np.searchsorted(segment, k)))
-            prefix_starts.append(n_prefix)
-            n_prefix += points.size + 1
-            prefix_ends.append(n_prefix - 1)
-            crossings.append(np.count_nonzero(rising < falling))
-        self._keys_falling = np.concatenate(keys_falling)
-        self._keys_rising = np.concatenate(keys_rising)
-        self._prefix = np.concatenate(prefix)  # (sum(L) + 4, 6): P[w], P[mu_k w], P[mu_k+1 w]
-        self._segment_offset = 2.0 * np.arange(4)
-        self._segment_start = np.array(starts)
-        self._prefix_start = np.array(prefix_starts)
-        self._prefix_end = self._prefix[prefix_ends]  # (4, 6): totals per segment
-        self._crossing = np.array(crossings)
-
-    def _set_strengths(self, strengths: np.ndarray) -> np.ndarray:
-        """W (N, 5): for each output set, the max firing strength of the rules concluding it."""
-        strengths = np.asarray(strengths, dtype=np.float64)
-        if strengths.ndim != 3 or strengths.shape[1:] != (5, 5):
-            raise ValueError(f"strengths must have shape (N, 5, 5), got {strengths.shape}")
-        flat = strengths.reshape(-1, 25)[:, self._rule_order]
-        out = np.zeros((flat.shape[0], 5))
-        out[:, self._used_sets] = np.maximum.reduceat(flat, self._group_starts, axis=1)
-        return out
+            points = np.flatnonzero(segment_of == k)
+            if points.size == 0:
+                continue
+            if (np.delete(mu[:, points], [k, k + 1], axis=0) != 0.0).any():
+                raise ValueError("output sets must overlap only with their neighbours")
+            self._segments.append((k, slice(points[0], points[-1] + 1),
+                                   mu[k, points][:, None], mu[k + 1, points][:, None]))
 
     def __call__(self, strengths: np.ndarray) -> np.ndarray:
         """Crisp output (N,) in the units of u_max for rule strengths (N, 5, 5)."""
         w_sets = self._set_strengths(strengths)
-        a, b = w_sets[:, :4], w_sets[:, 1:]  # (N, 4): strengths of the falling / rising set per segment
-        offset, start = self._segment_offset, self._segment_start
-        # Local indices in each segment (grid points counted from its start):
-        plateau_a_end = np.searchsorted(self._keys_falling, offset - a, side="right") - start  # mu_k >= a
-        falling_above_b = np.searchsorted(self._keys_falling, offset - b, side="left") - start  # mu_k > b
-        rising_below_b = np.searchsorted(self._keys_rising, offset + b, side="left") - start  # mu_k+1 < b
-        rising_below_a = np.searchsorted(self._keys_rising, offset + a, side="left") - start  # mu_k+1 < a
-        # First point where min(b, mu_k+1) >= min(a, mu_k): from there on agg follows the rising side.
-        cross = np.maximum(np.minimum(rising_below_a, self._crossing), np.where(b >= a, 0, falling_above_b))
-        left = np.minimum(cross, plateau_a_end) + self._prefix_start
-        right = np.maximum(cross, rising_below_b) + self._prefix_start
-        cross += self._prefix_start
-        p_left, p_cross, p_right = self._prefix[left], self._prefix[cross], self._prefix[right]  # (N, 4, 6)
-        sums = (a[..., None] * p_left[..., 0:2]
-                + p_cross[..., 2:4] - p_left[..., 2:4]
-                + p_right[..., 4:6] - p_cross[..., 4:6]
-                + b[..., None] * (self._prefix_end[:, 0:2] - p_right[..., 0:2])).sum(axis=1)  # (N, 2)
-        return sums[:, 0] / np.maximum(sums[:, 1], np.finfo(np.float64).eps)
+        agg = np.empty((self.grid.size, w_sets.shape[1]))
+        for k, points, mu_falling, mu_rising in self._segments:
+            part = np.minimum(w_sets[k], mu_falling, out=agg[points])
+            np.maximum(part, np.minimum(w_sets[k + 1], mu_rising), out=part)
+        # einsum (numpy's own loop, not BLAS) sums each column in grid order: results do not depend on N.
+        moment, area = np.einsum("gy,yn->gn", self._weights, agg)
+        return moment / np.maximum(area, np.finfo(np.float64).eps)
+
+    def _set_strengths(self, strengths: np.ndarray) -> np.ndarray:
+        """W (5, N): for each output set, the max firing strength of the rules concluding it."""
+        flat = _strengths_batch_last(strengths)[self._rule_order]
+        out = np.zeros((5, flat.shape[1]))
+        out[self._used_sets] = np.maximum.reduceat(flat, self._group_starts, axis=0)
+        return out
 
 
 class BinaryVoteInference:
@@ -213,7 +186,7 @@ class BinaryVoteInference:
     - a single fully fired cell (all other strengths 0) gives exactly that cell's bits;
     - an exact tie (e.g. two cells fired 0.5 each that disagree on a bit) gives 1, so bits that no cell
       sets together (e.g. a valve's in and out) can both be 1 on a tie; ties that hold only in exact
-      arithmetic fall either way by float64 rounding;
+      arithmetic are decided by float64 rounding;
     - if nothing fires (total 0; impossible for partition-of-unity inputs) every bit is 0.
 
     Args:
@@ -222,42 +195,60 @@ class BinaryVoteInference:
 
     def __init__(self, table: np.ndarray) -> None:
         table = np.asarray(table)
-        if table.ndim != 3 or table.shape[:2] != (5, 5) or not np.isin(table, (0, 1)).all():
-            raise ValueError(f"table must have shape (5, 5, n_bits) with entries 0 or 1, got {table!r}")
+        if (table.ndim != 3 or table.shape[:2] != (5, 5) or not np.issubdtype(table.dtype, np.integer)
+                or not np.isin(table, (0, 1)).all()):
+            raise ValueError(f"table must be a (5, 5, n_bits) integer array of 0 and 1, got {table!r}")
         self.table = table.astype(np.uint8)
-        bits = self.table.reshape(25, -1).astype(np.float64)
-        self.n_bits = bits.shape[1]
-        self._votes = np.concatenate((bits, 1.0 - bits), axis=1)  # (25, 2 n_bits): for, against
+        bits = self.table.reshape(25, -1).T.astype(np.float64)  # (n_bits, 25)
+        self.n_bits = bits.shape[0]
+        self._votes = np.concatenate((bits, 1.0 - bits))  # (2 n_bits, 25): for, against
 
     def __call__(self, strengths: np.ndarray) -> np.ndarray:
         """Bits (N, n_bits) uint8 for rule strengths (N, 5, 5)."""
-        strengths = np.asarray(strengths, dtype=np.float64)
-        if strengths.ndim != 3 or strengths.shape[1:] != (5, 5):
-            raise ValueError(f"strengths must have shape (N, 5, 5), got {strengths.shape}")
-        votes = strengths.reshape(-1, 25) @ self._votes
-        pro, con = votes[:, : self.n_bits], votes[:, self.n_bits:]
-        return ((pro >= con) & (pro > 0.0)).astype(np.uint8)
+        votes = np.einsum("vr,rn->vn", self._votes, _strengths_batch_last(strengths))
+        pro, con = votes[: self.n_bits], votes[self.n_bits:]
+        return ((pro >= con) & (pro > 0.0)).T.astype(np.uint8)
+
+
+def _strengths_batch_last(strengths: np.ndarray) -> np.ndarray:
+    """Rule strengths (N, 5, 5) as (25, N), rule index = 5 row + column (a view for rule_strengths' output)."""
+    strengths = np.asarray(strengths, dtype=np.float64)
+    if strengths.ndim != 3 or strengths.shape[1:] != (5, 5):
+        raise ValueError(f"strengths must have shape (N, 5, 5), got {strengths.shape}")
+    return strengths.transpose(1, 2, 0).reshape(25, -1)
 
 
 def _centroid_weights(grid: np.ndarray) -> np.ndarray:
-    """(G, 2) weights so that agg @ w = (moment, area) of the piecewise-linear agg over grid (skfuzzy's)."""
+    """(2, G) weights w with w @ agg = (moment, area) of agg taken as linear between grid points.
+
+    Segment [x, x + h] from y1 to y2 has area h (y1 + y2) / 2 and moment h (x (y1 + y2) / 2 + h (y1 / 6
+    + y2 / 3)), the sums skfuzzy.defuzzify.centroid accumulates.
+    """
     x, h = grid[:-1], np.diff(grid)
-    weights = np.zeros((grid.size, 2))
-    weights[:-1, 0] += h * (x / 2 + h / 6)
-    weights[1:, 0] += h * (x / 2 + h / 3)
-    weights[:-1, 1] += h / 2
-    weights[1:, 1] += h / 2
+    weights = np.zeros((2, grid.size))
+    weights[0, :-1] += h * (x / 2 + h / 6)
+    weights[0, 1:] += h * (x / 2 + h / 3)
+    weights[1, :-1] += h / 2
+    weights[1, 1:] += h / 2
     return weights
+
+
+def _finite_float(value: float, name: str) -> float:
+    """value as a float, or ValueError unless it is a finite real number (not a bool)."""
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number, got {value!r}") from None
+    if isinstance(value, (bool, np.bool_)) or not np.isfinite(out):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    return out
 
 
 def _positive_float(value: float, name: str) -> float:
     """value as a float, or ValueError unless it is a finite real number > 0."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}") from None
-    if isinstance(value, bool) or not np.isfinite(out) or out <= 0.0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    out = _finite_float(value, name)
+    if out <= 0.0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
     return out
 
 

@@ -1,0 +1,6 @@
+"""Gymnasium environments over the simulator: PamArmEnv (single arm)."""
+
+from pam_gym.envs.config import DEFAULT_RANDOMIZATION, DEFAULT_REWARD_WEIGHTS, EnvConfig
+from pam_gym.envs.pam_arm import PamArmEnv
+
+__all__ = ["DEFAULT_RANDOMIZATION", "DEFAULT_REWARD_WEIGHTS", "EnvConfig", "PamArmEnv"]

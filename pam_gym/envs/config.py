@@ -1,0 +1,172 @@
+"""Validated configuration of a PamArm env: every keyword argument of ``gym.make("PamArm-v0", ...)``.
+
+``EnvConfig`` checks each value on construction and raises ``ValueError`` naming the argument and the
+valid choices; ``EnvConfig.from_kwargs`` also rejects unknown keyword arguments.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Mapping
+
+from pam_gym.sim import DEFAULT_DT_S, PamArmParams
+from pam_gym.tasks import TASKS, make_task
+
+CONTROLS = ("valves", "pressure")
+RENDER_MODES = ("rgb_array", "human")
+
+#: Reward terms and their default weights (see PamArmEnv's docstring for the raw terms).
+DEFAULT_REWARD_WEIGHTS = MappingProxyType({
+    "tracking": 1.0, "ee_tracking": 0.0, "air": 0.05, "switching": 0.01, "contact": 1.0})
+
+#: Parameters that may be randomised, as "group.field", and the default ranges of the multiplicative
+#: factor drawn once per episode (``randomize="default"``).
+DEFAULT_RANDOMIZATION = MappingProxyType({
+    "arm.m1_kg": (0.9, 1.1),
+    "arm.m2_kg": (0.8, 1.2),
+    "muscle.damping_n_s_per_m": (0.5, 1.5),
+    "muscle.force_scale": (0.9, 1.1),
+    "muscle.dead_volume_m3": (0.5, 2.0),
+    "pneumatic.sonic_conductance_m3_per_s_pa": (0.8, 1.2),
+    "pneumatic.supply_gauge_pa": (0.9, 1.0),
+})
+
+
+def randomizable_fields() -> list[str]:
+    """Every scalar parameter that ``randomize`` accepts, as "group.field"."""
+    base = PamArmParams()
+    return sorted(f"{g.name}.{f.name}" for g in dataclasses.fields(base)
+                  for f in dataclasses.fields(getattr(base, g.name))
+                  if isinstance(getattr(getattr(base, g.name), f.name), float))
+
+
+def _nonneg(name: str, value: float) -> float:
+    value = float(value)
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """All options of a PamArm env (defaults are PamArm-v0's); see PamArmEnv for their meaning."""
+
+    control: str = "valves"
+    task: str = "paper_line"
+    task_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    control_hz: float = 100.0
+    reward_weights: Mapping[str, float] = field(default_factory=dict)
+    dp_max_pa: float = 0.1e5
+    co_contraction_bar: float = 1.2
+    pressure_lag_s: float = 0.0
+    angle_noise_rad: float = 0.0
+    rate_noise_rad_s: float = 0.0
+    pressure_noise_pa: float = 0.0
+    angle_resolution_rad: float = 0.0
+    pressure_resolution_pa: float = 0.0
+    valve_dead_time_s: float = 0.0
+    action_latency_steps: int = 0
+    randomize: Mapping[str, tuple[float, float]] | str | None = None
+    params: PamArmParams | None = None
+    lookahead_steps: tuple[int, ...] = (5, 10)
+    dt_s: float = DEFAULT_DT_S
+    render_mode: str | None = None
+    render_size_px: int = 400
+
+    @classmethod
+    def from_kwargs(cls, **kwargs) -> "EnvConfig":
+        """Build from keyword arguments, rejecting unknown names with the list of valid ones."""
+        valid = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(kwargs) - set(valid))
+        if unknown:
+            raise ValueError(f"unknown keyword argument(s) {unknown}; valid: {valid}")
+        return cls(**kwargs)
+
+    def __post_init__(self) -> None:
+        set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen dataclass)
+        if self.control not in CONTROLS:
+            raise ValueError(f"control must be one of {list(CONTROLS)}, got {self.control!r}")
+        if self.task not in TASKS:
+            raise ValueError(f"task must be one of {sorted(TASKS)}, got {self.task!r}")
+        set_("task_kwargs", MappingProxyType(dict(self.task_kwargs or {})))
+        make_task(self.task, **self.task_kwargs)  # validates the task's own kwargs
+        hz = float(self.control_hz)
+        if not (math.isfinite(hz) and hz > 0):
+            raise ValueError(f"control_hz must be a finite number > 0, got {self.control_hz!r}")
+        set_("control_hz", hz)
+        dt = float(self.dt_s)
+        if not (math.isfinite(dt) and 0 < dt <= 1.0 / hz):
+            raise ValueError(f"dt_s must lie in (0, 1/control_hz], got {self.dt_s!r}")
+        n_sub = round(1.0 / (hz * dt))
+        if abs(n_sub * dt * hz - 1.0) > 1e-9:
+            raise ValueError(f"the control period 1/control_hz = {1 / hz} s must be a whole number of "
+                             f"physics steps dt_s = {dt} s (e.g. control_hz in 1000, 500, 250, 200, 100, 50)")
+        weights = dict(DEFAULT_REWARD_WEIGHTS)
+        for name, w in dict(self.reward_weights or {}).items():
+            if name not in weights:
+                raise ValueError(f"unknown reward term {name!r} in reward_weights; valid: {list(weights)}")
+            weights[name] = _nonneg(f"reward_weights[{name!r}]", w)
+        set_("reward_weights", MappingProxyType(weights))
+        for name in ("dp_max_pa", "pressure_lag_s", "angle_noise_rad", "rate_noise_rad_s",
+                     "pressure_noise_pa", "angle_resolution_rad", "pressure_resolution_pa",
+                     "valve_dead_time_s"):
+            set_(name, _nonneg(name, getattr(self, name)))
+        if self.dp_max_pa == 0.0:
+            raise ValueError("dp_max_pa must be > 0")
+        co = float(self.co_contraction_bar)
+        if not (math.isfinite(co) and 0.3 < co < 3.5):
+            raise ValueError(f"co_contraction_bar must lie in (0.3, 3.5) bar gauge, got {self.co_contraction_bar!r}")
+        set_("co_contraction_bar", co)
+        if not (isinstance(self.action_latency_steps, int) and self.action_latency_steps >= 0):
+            raise ValueError(f"action_latency_steps must be an int >= 0, got {self.action_latency_steps!r}")
+        set_("randomize", self._check_randomize(self.randomize))
+        if self.params is not None and not isinstance(self.params, PamArmParams):
+            raise ValueError(f"params must be a pam_gym.sim.PamArmParams or None, got {type(self.params)!r}")
+        look = tuple(self.lookahead_steps)
+        if not all(isinstance(k, int) and k >= 1 for k in look):
+            raise ValueError(f"lookahead_steps must be ints >= 1, got {self.lookahead_steps!r}")
+        set_("lookahead_steps", look)
+        if self.render_mode is not None and self.render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode must be None or one of {list(RENDER_MODES)}, got {self.render_mode!r}")
+        if not (isinstance(self.render_size_px, int) and self.render_size_px >= 32):
+            raise ValueError(f"render_size_px must be an int >= 32, got {self.render_size_px!r}")
+
+    @staticmethod
+    def _check_randomize(value):
+        if value is None:
+            return MappingProxyType({})
+        if isinstance(value, str):
+            if value != "default":
+                raise ValueError(f"randomize must be None, 'default' or a dict, got {value!r}")
+            return DEFAULT_RANDOMIZATION
+        valid = randomizable_fields()
+        out = {}
+        for key, rng in dict(value).items():
+            if key not in valid:
+                raise ValueError(f"randomize: unknown parameter {key!r}; valid: {valid}")
+            lo, hi = (float(v) for v in rng)
+            if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo <= hi):
+                raise ValueError(f"randomize[{key!r}] must be a factor range (lo, hi) with 0 < lo <= hi, "
+                                 f"got {rng!r}")
+            out[key] = (lo, hi)
+        return MappingProxyType(out)
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return round(1.0 / (self.control_hz * self.dt_s))
+
+    @property
+    def base_params(self) -> PamArmParams:
+        """The physical parameters before randomisation, with ``pressure_lag_s`` applied."""
+        base = self.params or PamArmParams()
+        return dataclasses.replace(base, pneumatic=dataclasses.replace(
+            base.pneumatic, pressure_lag_s=self.pressure_lag_s))
+
+    @property
+    def episode_steps(self) -> int:
+        """Control steps in one episode of the task (its duration times control_hz, rounded)."""
+        return round(make_task(self.task, **self.task_kwargs).duration_s * self.control_hz)

@@ -1,0 +1,188 @@
+"""The env logic of N arms at once, shared by PamArmEnv (N = 1) and PamArmVectorEnv (N arms).
+
+``PamArmCore`` turns actions into simulator inputs (valve bits, or pressure commands by paper eq. 8),
+applies action latency and valve dead time, steps the physics, and computes observations, reward terms
+and diagnostics. All randomness of an episode is drawn at reset from that arm's own generator, in a
+fixed order (trajectory, parameter factors, sensor noise), so an arm's episode depends only on its
+generator's seed and its actions: a vector env's sub-env equals a single env with the same seed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from pam_gym.envs import observation as ob
+from pam_gym.envs.config import EnvConfig
+from pam_gym.envs.features import KG_PER_NL, N_NOISE, TERM_NAMES, compute_features, count_toggles
+from pam_gym.sim import BAR_PA, N_INPUT, X_AIR, X_P, ArmBatch, holding_pressures, pack
+from pam_gym.sim.params import PamArmParams
+from pam_gym.tasks import make_task
+
+#: Pressure-mode action (dp1, dp2) -> change of (pA, pB, pC, pD), paper eq. 8.
+EQ8_MIXING = np.array([[0.0, 0.0, -1.0, 1.0],  # dp1: pC -= dp1, pD += dp1
+                       [1.0, -1.0, 0.0, 0.0]])  # dp2: pA += dp2, pB -= dp2
+
+
+class PamArmCore:
+    """N arms with one configuration. Arrays are per arm along axis 0.
+
+    Args:
+        config: validated options.
+        n: number of arms.
+        parallel: passed to :class:`pam_gym.sim.ArmBatch` (None picks by n).
+    """
+
+    def __init__(self, config: EnvConfig, n: int, parallel: bool | None = None) -> None:
+        self.config = c = config
+        self.n = n
+        self.task = make_task(c.task, **c.task_kwargs)
+        self.episode_steps = c.episode_steps
+        self.control_period_s = 1.0 / c.control_hz
+        base = c.base_params
+        self._base_params = base
+        self.batch = ArmBatch(np.tile(pack(base), (n, 1)), c.control, self.control_period_s, c.dt_s,
+                              parallel=parallel)
+        self.lookahead = np.asarray(c.lookahead_steps, dtype=np.int64)
+        self.obs_size = ob.obs_size(len(self.lookahead))
+        horizon = self.episode_steps + int(self.lookahead.max()) + 1
+        self._grid_s = np.arange(horizon) * self.control_period_s
+        self.q_des = np.zeros((n, horizon, 2))
+        self.w_des = np.zeros((n, horizon, 2))
+        self.trajectories = [None] * n
+        self.arm_params: list[PamArmParams] = [base] * n
+        self.noise_scale = np.array([c.angle_noise_rad] * 2 + [c.rate_noise_rad_s] * 2
+                                    + [c.pressure_noise_pa] * 4)
+        self._noisy = bool(self.noise_scale.any())
+        self.noise = np.zeros((n, self.episode_steps + 1 if self._noisy else 1, N_NOISE))
+        self.t = np.zeros(n, dtype=np.int64)
+        # Delay line of commands: latency in whole steps plus the whole-step part of the dead time.
+        dead_steps, frac_s = divmod(c.valve_dead_time_s, self.control_period_s)
+        self.delay_steps = c.action_latency_steps + int(dead_steps)
+        self.batch.switch[:] = min(round(frac_s / c.dt_s), self.batch.n_sub)
+        self._queue = np.zeros((n, self.delay_steps, N_INPUT))
+        self._head = 0
+        self.p_cmd = np.zeros((n, 4))
+        self.air_prev = np.zeros(n)
+        self.valve_switches = np.zeros(n, dtype=np.int64)
+        self.toggles = np.zeros(n)
+        self._u = np.zeros((n, N_INPUT))
+        # Outputs of the last step or reset.
+        self.obs = np.zeros((n, self.obs_size), dtype=np.float32)
+        self.terms = np.zeros((n, len(TERM_NAMES)))
+        self.joint_err = np.zeros((n, 2))
+        self.ee_err = np.zeros(n)
+        self.contact = np.zeros((n, 2), dtype=np.bool_)
+        self.weights = np.array([c.reward_weights[name] for name in TERM_NAMES])
+        self._p_max_gauge = base.muscle.max_gauge_pa
+        self._p_atm = base.pneumatic.p_atm_pa
+
+    # ---- reset -------------------------------------------------------------------------------------
+    def _draw_params(self, rng: np.random.Generator) -> PamArmParams:
+        params = self._base_params
+        for key in sorted(self.config.randomize):
+            lo, hi = self.config.randomize[key]
+            group, name = key.split(".")
+            sub = getattr(params, group)
+            sub = dataclasses.replace(sub, **{name: getattr(sub, name) * rng.uniform(lo, hi)})
+            params = dataclasses.replace(params, **{group: sub})
+        return params
+
+    def reset_arm(self, i: int, rng: np.random.Generator) -> None:
+        """Start a new episode on arm i, drawing everything random from ``rng`` in a fixed order."""
+        traj = self.task.sample(rng)
+        self.trajectories[i] = traj
+        self.q_des[i], self.w_des[i] = traj.joint(self._grid_s)
+        if self.config.randomize:
+            self.arm_params[i] = self._draw_params(rng)
+            self.batch.params[i] = pack(self.arm_params[i])
+        if self._noisy:
+            self.noise[i] = rng.standard_normal(self.noise[i].shape)
+        q0 = self.q_des[i, 0]
+        p_co = self._p_atm + self.config.co_contraction_bar * BAR_PA
+        pressures = holding_pressures(self.batch.params[i], q0, p_co, p_co)
+        x = self.batch.state[i]
+        x[:] = 0.0
+        x[0:2] = q0
+        x[X_P:X_P + 4] = pressures
+        self.p_cmd[i] = pressures
+        neutral = self._neutral_input(i)
+        self.batch.u_old[i] = neutral
+        self._queue[i] = neutral
+        self.t[i] = 0
+        self.air_prev[i] = 0.0
+        self.valve_switches[i] = 0
+        self.toggles[i] = 0.0
+
+    def _neutral_input(self, i: int) -> np.ndarray:
+        """Input that changes nothing: all valves closed, or the current pressure commands."""
+        u = np.zeros(N_INPUT)
+        if self.config.control == "pressure":
+            u[:4] = self.p_cmd[i]
+        return u
+
+    # ---- step --------------------------------------------------------------------------------------
+    def command(self, action: np.ndarray) -> np.ndarray:
+        """Simulator input (N, N_INPUT) for a validated action batch, before the delay line.
+
+        valves: action (N, 8) in {0, 1}. pressure: action (N, 2) in [-1, 1], scaled by dp_max_pa and
+        mixed by paper eq. 8 into the pressure commands, which stay in [p_atm, p_atm + max working].
+        """
+        u = self._u
+        if self.config.control == "valves":
+            u[:] = action
+        else:
+            self.p_cmd += (action * self.config.dp_max_pa) @ EQ8_MIXING
+            np.clip(self.p_cmd, self._p_atm, self._p_atm + self._p_max_gauge, out=self.p_cmd)
+            u[:, :4] = self.p_cmd
+        return u
+
+    def step(self, action: np.ndarray) -> None:
+        """Advance every arm one control step under a validated action batch."""
+        u = self.command(action)
+        if self.delay_steps:
+            applied = self._queue[:, self._head].copy()
+            self._queue[:, self._head] = u
+            self._head = (self._head + 1) % self.delay_steps
+        else:
+            applied = u
+        if self.config.control == "valves":
+            count_toggles(applied, self.batch.u_old, self.toggles, self.valve_switches)
+        self.batch.step(applied)
+        self.t += 1
+        self.observe()
+
+    def observe(self) -> None:
+        """Compute obs, reward terms and diagnostics from the current state (air is booked since the
+        previous call)."""
+        c = self.config
+        compute_features(self.batch.state, self.batch.params, self.q_des, self.w_des, self.t,
+                         self.episode_steps, self.lookahead, self.noise, self.noise_scale,
+                         c.angle_resolution_rad, c.pressure_resolution_pa, self._p_max_gauge,
+                         self.air_prev, self.toggles, self.obs, self.terms, self.joint_err, self.ee_err,
+                         self.contact)
+
+    def rewards(self) -> np.ndarray:
+        """Weighted sum of the reward terms, shape (N,)."""
+        return self.terms @ self.weights
+
+    def air_used_nl(self) -> np.ndarray:
+        """Air drawn from the supply since reset [normal litres], shape (N,)."""
+        return self.batch.state[:, X_AIR] / KG_PER_NL
+
+    def info(self, i: int) -> dict:
+        """Diagnostics of arm i (copies, safe to keep)."""
+        x = self.batch.state[i]
+        return {
+            "rewards": dict(zip(TERM_NAMES, self.terms[i].tolist())),
+            "joint_error": self.joint_err[i].copy(),
+            "ee_error": float(self.ee_err[i]),
+            "pressures": x[X_P:X_P + 4].copy(),
+            "air_used": float(x[X_AIR] / KG_PER_NL),
+            "valve_switches": int(self.valve_switches[i]),
+            "contact": self.contact[i].copy(),
+            "time_s": float(self.t[i] * self.control_period_s),
+            "desired_angles": self.q_des[i, min(self.t[i], self.q_des.shape[1] - 1)].copy(),
+            "angles": x[0:2].copy(),
+        }

@@ -1,0 +1,106 @@
+"""Observation, reward terms and diagnostics of a batch of arms after a step: one numba call.
+
+Kept out of Python so that a step of N arms costs two kernel calls (physics, then this), whatever N.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from pam_gym.envs import observation as ob
+from pam_gym.sim.dynamics import X_AIR, X_OMEGA1, X_P, X_THETA1
+from pam_gym.sim.params import (I_L1, I_LC2, I_P_ATM, I_TH_MAX1, I_TH_MAX2, I_TH_MIN1, I_TH_MIN2,
+                                RHO_ANR_KG_PER_M3)
+
+#: Reward term order in the ``terms`` array (names as in the env's info["rewards"]).
+TERM_NAMES = ("tracking", "ee_tracking", "air", "switching", "contact")
+TRACKING_SCALE_RAD = 0.02  # a joint error of 0.02 rad (~1.1 deg) costs 1 per step
+EE_SCALE_M = 0.01  # an end-effector error of 1 cm costs 1 per step
+AIR_SCALE_NL = 0.01  # 0.01 normal litres drawn in one step costs 1
+KG_PER_NL = RHO_ANR_KG_PER_M3 * 1e-3  # mass of one normal litre (ANR, ISO 8778) [kg]
+N_NOISE = 8  # standard normals per arm and step: angles (2), rates (2), pressures (4)
+
+
+@njit(cache=True, error_model="numpy")
+def _quantise(x, res):
+    return x if res <= 0.0 else res * math.floor(x / res + 0.5)
+
+
+@njit(cache=True, error_model="numpy")
+def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, noise, noise_scale,
+                     angle_res, pressure_res, p_max_gauge, air_prev, toggles,
+                     obs, terms, joint_err, ee_err, contact):
+    """Fill obs, terms, joint_err, ee_err and contact for every arm i.
+
+    state (N, N_STATE), params (N, N_PARAMS); q_des, w_des (N, H, 2) desired
+    angles [rad] and rates [rad/s] on the control grid (index = step; held beyond H - 1); t (N,) step
+    index after the step; lookahead (L,) steps; noise (N, Kn, N_NOISE) standard normals (row t % Kn) and
+    noise_scale (N_NOISE,) their standard deviations; angle_res, pressure_res quantisation [rad, Pa]
+    (0 = off); p_max_gauge [Pa] pressure scale; air_prev (N,) air [kg] at the previous call, updated
+    to the current air; toggles (N,) valve switches this step. Outputs: obs (N, D) float32, terms (N, 5) raw reward terms, joint_err (N, 2)
+    true theta_d - theta [rad], ee_err (N,) [m], contact (N, 2) bool.
+    """
+    n = state.shape[0]
+    h = q_des.shape[1]
+    kn = noise.shape[1]
+    n_look = lookahead.shape[0]
+    for i in range(n):
+        x = state[i]
+        P = params[i]
+        k = min(t[i], h - 1)
+        row = noise[i, t[i] % kn]
+        q1, q2 = x[X_THETA1], x[X_THETA1 + 1]
+        qd1, qd2 = q_des[i, k, 0], q_des[i, k, 1]
+        e1, e2 = qd1 - q1, qd2 - q2
+        joint_err[i, 0] = e1
+        joint_err[i, 1] = e2
+        l1, l2 = P[I_L1], 2.0 * P[I_LC2]
+        dx = l1 * (math.cos(qd1) - math.cos(q1)) + l2 * (math.cos(qd1 + qd2) - math.cos(q1 + q2))
+        dy = l1 * (math.sin(qd1) - math.sin(q1)) + l2 * (math.sin(qd1 + qd2) - math.sin(q1 + q2))
+        ee = math.sqrt(dx * dx + dy * dy)
+        ee_err[i] = ee
+        c1 = q1 < P[I_TH_MIN1] or q1 > P[I_TH_MAX1]
+        c2 = q2 < P[I_TH_MIN2] or q2 > P[I_TH_MAX2]
+        contact[i, 0] = c1
+        contact[i, 1] = c2
+        terms[i, 0] = -(e1 * e1 + e2 * e2) / (TRACKING_SCALE_RAD * TRACKING_SCALE_RAD)
+        terms[i, 1] = -(ee * ee) / (EE_SCALE_M * EE_SCALE_M)
+        terms[i, 2] = -(x[X_AIR] - air_prev[i]) / KG_PER_NL / AIR_SCALE_NL
+        air_prev[i] = x[X_AIR]
+        terms[i, 3] = -toggles[i] / 8.0
+        terms[i, 4] = -((1.0 if c1 else 0.0) + (1.0 if c2 else 0.0))
+        o = obs[i]
+        for j in range(2):
+            th = _quantise(x[X_THETA1 + j] + noise_scale[j] * row[j], angle_res)
+            om = x[X_OMEGA1 + j] + noise_scale[2 + j] * row[2 + j]
+            o[j] = (th - ob.THETA_MID_RAD[j]) / ob.THETA_HALF_RANGE_RAD[j]
+            o[2 + j] = om / ob.OMEGA_SCALE_RAD_S
+            o[4 + j] = (q_des[i, k, j] - ob.THETA_MID_RAD[j]) / ob.THETA_HALF_RANGE_RAD[j]
+            o[6 + j] = w_des[i, k, j] / ob.OMEGA_SCALE_RAD_S
+            o[8 + j] = (q_des[i, k, j] - th) / ob.ERROR_SCALE_RAD
+        for m in range(4):
+            p = _quantise(x[X_P + m] + noise_scale[4 + m] * row[4 + m], pressure_res)
+            o[10 + m] = (p - P[I_P_ATM]) / p_max_gauge
+        for a in range(n_look):
+            kk = min(t[i] + lookahead[a], h - 1)
+            for j in range(2):
+                o[ob.LOOKAHEAD_START + 2 * a + j] = (q_des[i, kk, j] - ob.THETA_MID_RAD[j]) / ob.THETA_HALF_RANGE_RAD[j]
+        o[ob.LOOKAHEAD_START + 2 * n_look] = max(0.0, 1.0 - t[i] / episode_steps)
+        for j in range(o.shape[0]):
+            o[j] = min(max(o[j], -ob.OBS_BOUND), ob.OBS_BOUND)
+
+
+@njit(cache=True, error_model="numpy")
+def count_toggles(applied, previous, toggles, total):
+    """Valve state changes per arm between inputs previous and applied (N, 8): into toggles (N,) float,
+    added to total (N,) int."""
+    for i in range(applied.shape[0]):
+        c = 0
+        for j in range(applied.shape[1]):
+            if applied[i, j] != previous[i, j]:
+                c += 1
+        toggles[i] = c
+        total[i] += c

@@ -1,0 +1,54 @@
+"""Observation layout of PamArm: indices, scales, and decoding for controllers.
+
+The observation is a float32 vector of length ``obs_size(n_lookahead)``, every entry scaled to order 1:
+
+=========  ==========================================  =====================================
+index      quantity                                    scaling
+=========  ==========================================  =====================================
+0, 1       joint angles theta1, theta2                 (theta - mid) / half_range of the limits
+2, 3       joint rates omega1, omega2                  omega / OMEGA_SCALE_RAD_S
+4, 5       desired angles theta1_d, theta2_d           as the angles
+6, 7       desired rates omega1_d, omega2_d            as the rates
+8, 9       tracking errors theta_d - theta             e / ERROR_SCALE_RAD
+10..13     muscle pressures A, B, C, D                 gauge / max working pressure (0..1)
+14..       look-ahead desired angles at t + k steps,   as the angles, pairs (theta1_d, theta2_d)
+           for each k of ``lookahead_steps``
+last       time left in the task                       1 at reset, 0 at the task's end
+=========  ==========================================  =====================================
+
+Measured quantities (angles, rates, pressures) carry the sensor noise and quantisation options; errors
+are computed from the measured angles. Every entry is clipped to [-OBS_BOUND, OBS_BOUND].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+THETA_MIN_RAD = np.radians([-45.0, 40.0])  # paper joint limits
+THETA_MAX_RAD = np.radians([50.0, 140.0])
+THETA_MID_RAD = 0.5 * (THETA_MIN_RAD + THETA_MAX_RAD)
+THETA_HALF_RANGE_RAD = 0.5 * (THETA_MAX_RAD - THETA_MIN_RAD)
+OMEGA_SCALE_RAD_S = 2.0  # the paper's motion peaks near 0.8 rad/s
+ERROR_SCALE_RAD = 0.05  # about 3 deg
+OBS_BOUND = 10.0
+
+ANGLES = slice(0, 2)
+RATES = slice(2, 4)
+DESIRED_ANGLES = slice(4, 6)
+DESIRED_RATES = slice(6, 8)
+ERRORS = slice(8, 10)
+PRESSURES = slice(10, 14)
+LOOKAHEAD_START = 14
+
+
+def obs_size(n_lookahead: int) -> int:
+    """Length of the observation vector with ``n_lookahead`` look-ahead points."""
+    return LOOKAHEAD_START + 2 * n_lookahead + 1
+
+
+def tracking_error(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Decode (e, e_dot) = (theta_d - theta [rad], omega_d - omega [rad/s]), each (N, 2), from obs (N, D)."""
+    obs = np.asarray(obs, dtype=np.float64)
+    e = obs[:, ERRORS] * ERROR_SCALE_RAD
+    e_dot = (obs[:, DESIRED_RATES] - obs[:, RATES]) * OMEGA_SCALE_RAD_S
+    return e, e_dot

@@ -1,0 +1,207 @@
+"""PamArm-v0: a 2-DOF arm driven by four pneumatic artificial muscles (Gymnasium env)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from pam_gym.envs import observation as ob
+from pam_gym.envs.config import EnvConfig
+from pam_gym.envs.core import PamArmCore
+from pam_gym.envs.render import HumanWindow, draw_arm
+from pam_gym.sim.kinematics import forward
+
+
+def action_space_for(control: str) -> spaces.Space:
+    """The single-arm action space of a control mode."""
+    if control == "valves":
+        return spaces.MultiBinary(8)
+    return spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+
+def observation_space_for(n_lookahead: int) -> spaces.Box:
+    """The single-arm observation space with ``n_lookahead`` look-ahead points."""
+    return spaces.Box(-ob.OBS_BOUND, ob.OBS_BOUND, (ob.obs_size(n_lookahead),), np.float32)
+
+
+def validate_actions(action, control: str, n: int) -> np.ndarray:
+    """Check an action batch and return it as float64 (n, act_dim); raise ValueError naming the problem.
+
+    valves: values must be exactly 0 or 1 (bool or numeric). pressure: finite; values outside [-1, 1]
+    are clipped to the Box (documented in PamArmEnv).
+    """
+    dim = 8 if control == "valves" else 2
+    a = np.asarray(action)
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"action must be numeric or bool, got dtype {a.dtype}")
+    if a.shape != (n, dim) and not (n == 1 and a.shape == (dim,)):
+        want = f"({dim},)" if n == 1 else f"({n}, {dim})"
+        raise ValueError(f"action must have shape {want} for control={control!r}, got {a.shape}")
+    a = a.reshape(n, dim).astype(np.float64)
+    if control == "valves":
+        if not ((a == 0.0) | (a == 1.0)).all():
+            raise ValueError(f"valve actions must be 0 or 1 (MultiBinary(8)), got {action!r}")
+        return a
+    if not np.isfinite(a).all():
+        raise ValueError(f"action contains NaN or inf: {action!r}")
+    return np.clip(a, -1.0, 1.0)
+
+
+class PamArmEnv(gym.Env):
+    """
+    ## Description
+    A two-link arm in the vertical plane, after "Dynamics and Control of a Pneumatically Actuated
+    Robotic Manipulator": link 1 (0.52 m) turns about the shoulder, link 2 (0.352 m) about the elbow.
+    Each joint is driven by an agonist-antagonist pair of McKibben pneumatic muscles (C, D on the
+    shoulder, A, B on the elbow); a preloaded spring on link 1 carries most of its weight. The
+    simulator models the whole chain valve -> ISO 6358 orifice flow -> chamber pressure (isothermal,
+    paper eq. 1) -> muscle force by virtual work on the braid volume (paper eqs. 9-10) -> Lagrange
+    dynamics with damped end stops, integrated by RK4 at 1 ms. The goal is to track a desired joint
+    trajectory, by default the paper's straight line of the end effector (eqs. 11-12) in 1 s.
+
+    ## Action Space
+    ``control="valves"`` (default): ``MultiBinary(8)``, the inlet and outlet valve of each muscle in the
+    order [in_A, out_A, in_B, out_B, in_C, out_C, in_D, out_D]; 1 opens a valve. Inlets connect to a
+    3.5 bar gauge supply, outlets to the atmosphere.
+    ``control="pressure"``: ``Box(-1, 1, (2,), float32)``, the pressure changes (dp1, dp2) of paper
+    eqs. 7-8 in units of ``dp_max_pa`` per step: pD += dp1, pC -= dp1, pA += dp2, pB -= dp2, each
+    pressure command held within [0, 3.5] bar gauge, realised by proportional valves (first-order lag
+    ``pressure_lag_s``; 0 is the paper's ideal valve). Finite values outside [-1, 1] are clipped.
+    Pressurising A raises theta2, B lowers it; pressurising C raises theta1, D lowers it.
+
+    ## Observation Space
+    ``Box(-10, 10, (14 + 2 L + 1,), float32)`` with L = len(lookahead_steps) (default 2, so 19):
+
+    | index | observation | unit / scaling |
+    |-------|-------------|----------------|
+    | 0-1   | joint angles theta1, theta2 | (theta - mid) / half range of the joint limits |
+    | 2-3   | joint rates | rad/s / 2 |
+    | 4-5   | desired joint angles | as the angles |
+    | 6-7   | desired joint rates | as the rates |
+    | 8-9   | tracking errors theta_d - theta | rad / 0.05 |
+    | 10-13 | pressures of A, B, C, D | gauge / 3.5 bar |
+    | 14-.. | desired angles lookahead_steps ahead | as the angles |
+    | last  | fraction of the task's time left | 1 -> 0 |
+
+    Angles, rates and pressures carry the optional sensor noise and quantisation
+    (``pam_gym.envs.observation`` has the exact scales and ``tracking_error`` to decode errors).
+
+    ## Rewards
+    reward = sum of weight * term, weights from ``reward_weights`` (defaults in brackets); the raw
+    terms are in ``info["rewards"]`` so that any weighting can be rebuilt:
+    - ``tracking`` [1.0]: -(e1^2 + e2^2) / (0.02 rad)^2, joint tracking error.
+    - ``ee_tracking`` [0.0]: -(end-effector error / 0.01 m)^2.
+    - ``air`` [0.05]: -(air drawn from the supply this step) / 0.01 normal litres.
+    - ``switching`` [0.01]: -(valve state changes this step) / 8 (valves mode; 0 otherwise).
+    - ``contact`` [1.0]: -(number of joints on an end stop).
+
+    ## Starting State
+    The arm rests at the trajectory's start (the paper's (0, 90) deg for every task) with B and C at
+    ``co_contraction_bar`` gauge and A and D at the pressures that hold it still (static equilibrium).
+    With ``randomize``, the physical parameters are drawn once per episode.
+
+    ## Episode End
+    Never terminates. Truncation comes from the registration's ``max_episode_steps`` (the task's
+    duration times ``control_hz``: 100 steps for PamArm-v0). Using other ``task``/``control_hz``
+    kwargs through gym.make needs the matching ``max_episode_steps``, which ``reset`` checks.
+
+    ## Info
+    ``rewards`` (raw terms), ``joint_error`` (rad, (2,), true theta_d - theta), ``ee_error`` (m),
+    ``pressures`` (Pa absolute, (4,), A-D), ``air_used`` (normal litres since reset), ``valve_switches``
+    (since reset), ``contact`` (bool, (2,)), ``time_s``, ``desired_angles`` and ``angles`` (rad, (2,)).
+
+    ## Arguments
+    - ``control="valves"``: "valves" or "pressure".
+    - ``task="paper_line"``: "paper_line", "reach", "circle" or "random_smooth" (``pam_gym.tasks``).
+    - ``task_kwargs=None``: dict for the task, e.g. ``{"hold_s": 0.5}``, ``{"split": "test"}``.
+    - ``control_hz=100.0``: policy rate; 100 Hz matches the 5-10 ms switching time of small solenoid
+      valves, so binary valves can pulse fast enough to track (slower rates give coarser pressure steps).
+    - ``reward_weights=None``: dict of weights for the reward terms above.
+    - ``dp_max_pa=10000.0``: pressure change per step at action 1 (pressure mode).
+    - ``co_contraction_bar=1.2``: initial gauge pressure of B and C (they stay there unless commanded).
+    - ``pressure_lag_s=0.0``: time constant of the proportional pressure valves.
+    - ``angle_noise_rad=0.0``, ``rate_noise_rad_s=0.0``, ``pressure_noise_pa=0.0``: Gaussian sensor noise.
+    - ``angle_resolution_rad=0.0``, ``pressure_resolution_pa=0.0``: sensor quantisation (0 = off).
+    - ``valve_dead_time_s=0.0``: delay from command to valve motion (sub-step resolution).
+    - ``action_latency_steps=0``: whole control steps between observation and action taking effect.
+    - ``randomize=None``: None, "default", or {"group.field": (lo, hi)} factor ranges, e.g.
+      {"arm.m2_kg": (0.8, 1.2)}; drawn once per episode from the env's RNG.
+    - ``params=None``: a ``pam_gym.sim.PamArmParams`` replacing the default physical parameters.
+    - ``lookahead_steps=(5, 10)``: steps ahead at which the desired angles are observed.
+    - ``dt_s=0.001``: physics step (RK4); the control period must be a whole number of them.
+    - ``render_mode=None``: "rgb_array" (numpy drawing, no display) or "human" (matplotlib window).
+    - ``render_size_px=400``: frame size.
+
+    ## Version History
+    - v0: initial release.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
+
+    def __init__(self, **kwargs: Any) -> None:
+        self.config = EnvConfig.from_kwargs(**kwargs)
+        self.render_mode = self.config.render_mode
+        self.metadata = {**self.metadata, "render_fps": int(round(self.config.control_hz))}
+        self._core = PamArmCore(self.config, 1)
+        self.action_space = action_space_for(self.config.control)
+        self.observation_space = observation_space_for(len(self.config.lookahead_steps))
+        self._needs_reset = True
+        self._trace: list[np.ndarray] = []
+        self._window = None
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        spec_steps = getattr(self.spec, "max_episode_steps", None) if self.spec is not None else None
+        if spec_steps is not None and spec_steps != self._core.episode_steps:
+            raise ValueError(
+                f"max_episode_steps={spec_steps} does not match this configuration's episode of "
+                f"{self._core.episode_steps} steps (task {self.config.task!r} at {self.config.control_hz} Hz); "
+                f"pass max_episode_steps={self._core.episode_steps} to gym.make")
+        self._core.reset_arm(0, self.np_random)
+        self._core.observe()
+        self._needs_reset = False
+        self._trace = [self._ee_position()]
+        return self._core.obs[0].copy(), self._core.info(0)
+
+    def step(self, action):
+        if self._needs_reset:
+            raise RuntimeError("PamArmEnv.step() called before reset()")
+        a = validate_actions(action, self.config.control, 1)
+        core = self._core
+        core.step(a)
+        if self.render_mode is not None:
+            self._trace.append(self._ee_position())
+            if self.render_mode == "human":
+                self.render()
+        return core.obs[0].copy(), float(core.rewards()[0]), False, False, core.info(0)
+
+    # ---- rendering ---------------------------------------------------------------------------------
+    def _ee_position(self) -> np.ndarray:
+        arm = self._core.arm_params[0].arm
+        return forward(self._core.batch.state[0, 0:2], arm.l1_m, arm.l2_m)
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to gym.make")
+            return None
+        core = self._core
+        arm = core.arm_params[0].arm
+        x = core.batch.state[0]
+        frac = (x[4:8] - core.arm_params[0].pneumatic.p_atm_pa) / core.arm_params[0].muscle.max_gauge_pa
+        desired = forward(core.q_des[0, : core.episode_steps + 1], arm.l1_m, arm.l2_m)
+        frame = draw_arm(x[0:2], frac, desired, np.asarray(self._trace), arm.l1_m, arm.l2_m,
+                         self.config.render_size_px, tuple(bool(c) for c in core.contact[0]))
+        if self.render_mode == "human":
+            if self._window is None:
+                self._window = HumanWindow(fps=self.metadata["render_fps"])
+            self._window.show(frame)
+            return None
+        return frame
+
+    def close(self):
+        if self._window is not None:
+            self._window.close()
+            self._window = None
