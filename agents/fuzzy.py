@@ -19,6 +19,7 @@ import numpy as np
 
 SET_NAMES = ("NB", "NS", "Z", "PS", "PB")
 AND_OPS = ("min", "product")
+_SIGNS = np.array([-1.0, 1.0])  # towards the NB side, the PB side
 
 
 class FivePartition:
@@ -58,7 +59,6 @@ class FivePartition:
         self.shoulder_centre = centre
         self.shoulder_slope = _positive_float(shoulder_slope, "shoulder_slope")
         self.peaks = self.range_ * np.array([-1.0, -0.5, 0.0, 0.5, 1.0])
-        self._signs = np.array([-1.0, 1.0]) / self.range_
         self._half_slope = 0.5 * self.shoulder_slope
         t_low, t_high = np.tanh(self._half_slope * (np.array([0.5, 1.0]) - centre))
         self._t_low = t_low
@@ -70,7 +70,7 @@ class FivePartition:
         The result is a transposed view of a (5, N) array: batch-last buffers keep every numpy loop
         long, and the inference classes below read them without a copy.
         """
-        towards = np.multiply.outer(self._signs, _finite_array(x, "x", ndim=1))  # (2, N): -x/r, x/r
+        towards = np.multiply.outer(_SIGNS, _finite_array(x, "x", ndim=1) / self.range_)  # (2, N): -u, u
         shoulders = np.clip(towards, 0.5, 1.0)  # becomes NB, PB
         shoulders -= self.shoulder_centre
         shoulders *= self._half_slope
@@ -79,9 +79,10 @@ class FivePartition:
         shoulders /= self._t_span
         out = np.empty((5, towards.shape[1]))
         out[0::4] = shoulders
-        inner = np.minimum(2.0 * towards, 1.0 - shoulders, out=out[1::2])  # NS, PS
+        doubled = 2.0 * towards
+        inner = np.minimum(doubled, 1.0 - shoulders, out=out[1::2])  # NS, PS
         np.maximum(inner, 0.0, out=inner)
-        zero = np.subtract(1.0, np.abs(inner[1] - inner[0]), out=out[2])  # 1 - 2|x|/r where |x| < r/2
+        zero = np.subtract(1.0, np.abs(doubled[1]), out=out[2])  # Z
         np.maximum(zero, 0.0, out=zero)
         return out.T
 
@@ -142,9 +143,11 @@ class MamdaniInference:
         self.output_memberships = np.ascontiguousarray(output.memberships(self.grid).T)  # (5, n_grid)
         self._weights = _centroid_weights(self.grid)  # (2, n_grid): moment, area
 
-        consequent = self.table.ravel() + 2
-        self._rule_order = np.argsort(consequent, kind="stable")
-        self._used_sets, self._group_starts = np.unique(consequent[self._rule_order], return_index=True)
+        # Rules (5 row + column) concluding each set, padded by repeating one (max ignores repeats).
+        rules = [np.flatnonzero(self.table.ravel() + 2 == k) for k in range(5)]
+        width = max(r.size for r in rules)
+        self._rules_of_set = np.array([np.resize(r if r.size else [0], width) for r in rules])  # (5, width)
+        self._unused_sets = np.array([k for k in range(5) if rules[k].size == 0], dtype=np.intp)
 
         mu = self.output_memberships
         segment_of = np.minimum(np.argmax(mu > 0.0, axis=0), 3)  # first non-zero set: NB..PS
@@ -159,22 +162,26 @@ class MamdaniInference:
                                    mu[k, points][:, None], mu[k + 1, points][:, None]))
 
     def __call__(self, strengths: np.ndarray) -> np.ndarray:
-        """Crisp output (N,) in the units of u_max for rule strengths (N, 5, 5)."""
+        """Crisp output (N,) in the units of u_max for rule strengths (N, 5, 5) in [0, 1]."""
         w_sets = self._set_strengths(strengths)
+        n = w_sets.shape[1]
+        if n == 1:
+            # einsum (numpy's loop, not BLAS) adds the grid points in order for every column when the
+            # batch axis is its inner loop; a lone column would take an unrolled dot kernel instead.
+            # Two identical columns keep results bit-identical across batch sizes.
+            w_sets = np.repeat(w_sets, 2, axis=1)
         agg = np.empty((self.grid.size, w_sets.shape[1]))
         for k, points, mu_falling, mu_rising in self._segments:
             part = np.minimum(w_sets[k], mu_falling, out=agg[points])
             np.maximum(part, np.minimum(w_sets[k + 1], mu_rising), out=part)
-        # einsum (numpy's own loop, not BLAS) sums each column in grid order: results do not depend on N.
         moment, area = np.einsum("gy,yn->gn", self._weights, agg)
-        return moment / np.maximum(area, np.finfo(np.float64).eps)
+        return (moment / np.maximum(area, np.finfo(np.float64).eps))[:n]
 
     def _set_strengths(self, strengths: np.ndarray) -> np.ndarray:
         """W (5, N): for each output set, the max firing strength of the rules concluding it."""
-        flat = _strengths_batch_last(strengths)[self._rule_order]
-        out = np.zeros((5, flat.shape[1]))
-        out[self._used_sets] = np.maximum.reduceat(flat, self._group_starts, axis=0)
-        return out
+        w_sets = _strengths_batch_last(strengths)[self._rules_of_set].max(axis=1)
+        w_sets[self._unused_sets] = 0.0
+        return w_sets
 
 
 class BinaryVoteInference:
@@ -186,7 +193,8 @@ class BinaryVoteInference:
     - a single fully fired cell (all other strengths 0) gives exactly that cell's bits;
     - an exact tie (e.g. two cells fired 0.5 each that disagree on a bit) gives 1, so bits that no cell
       sets together (e.g. a valve's in and out) can both be 1 on a tie; ties that hold only in exact
-      arithmetic are decided by float64 rounding;
+      arithmetic are decided by float64 rounding (the sums are a BLAS product, whose rounding may
+      depend on the batch size, so such a tie may fall differently in a batch and in a single call);
     - if nothing fires (total 0; impossible for partition-of-unity inputs) every bit is 0.
 
     Args:
@@ -205,7 +213,7 @@ class BinaryVoteInference:
 
     def __call__(self, strengths: np.ndarray) -> np.ndarray:
         """Bits (N, n_bits) uint8 for rule strengths (N, 5, 5)."""
-        votes = np.einsum("vr,rn->vn", self._votes, _strengths_batch_last(strengths))
+        votes = self._votes @ _strengths_batch_last(strengths)
         pro, con = votes[: self.n_bits], votes[self.n_bits:]
         return ((pro >= con) & (pro > 0.0)).T.astype(np.uint8)
 

@@ -8,7 +8,8 @@ Importing the package registers the environments (idempotently):
 - ``PamArmRandom-v0``: random smooth joint trajectories (2 s, 200 steps).
 
 Every variant takes the keyword arguments of :class:`pam_gym.envs.PamArmEnv`, ``control="valves"`` or
-``control="pressure"`` among them.
+``control="pressure"`` among them. ``gym.make_vec(id, num_envs=N)`` returns the native batched
+:class:`pam_gym.envs.vector.PamArmVectorEnv`.
 """
 
 import gymnasium as gym
@@ -29,6 +30,7 @@ def register_envs() -> None:
     for env_id, (task, steps) in VARIANTS.items():
         if env_id not in gym.registry:
             gym.register(id=env_id, entry_point="pam_gym.envs.pam_arm:PamArmEnv",
+                         vector_entry_point="pam_gym.envs.vector:PamArmVectorEnv",
                          max_episode_steps=steps, kwargs={"task": task})
 
 

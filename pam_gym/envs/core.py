@@ -14,16 +14,12 @@ import dataclasses
 import numpy as np
 
 from pam_gym.envs import observation as ob
+from pam_gym.envs.actions import pressure_commands
 from pam_gym.envs.config import EnvConfig
 from pam_gym.envs.features import KG_PER_NL, N_NOISE, TERM_NAMES, compute_features, count_toggles
 from pam_gym.sim import BAR_PA, N_INPUT, X_AIR, X_P, ArmBatch, holding_pressures, pack
 from pam_gym.sim.params import PamArmParams
 from pam_gym.tasks import make_task
-
-#: Pressure-mode action (dp1, dp2) -> change of (pA, pB, pC, pD), paper eq. 8.
-EQ8_MIXING = np.array([[0.0, 0.0, -1.0, 1.0],  # dp1: pC -= dp1, pD += dp1
-                       [1.0, -1.0, 0.0, 0.0]])  # dp2: pA += dp2, pB -= dp2
-
 
 class PamArmCore:
     """N arms with one configuration. Arrays are per arm along axis 0.
@@ -71,6 +67,7 @@ class PamArmCore:
         # Outputs of the last step or reset.
         self.obs = np.zeros((n, self.obs_size), dtype=np.float32)
         self.terms = np.zeros((n, len(TERM_NAMES)))
+        self.reward = np.zeros(n)  # weighted sum of the terms
         self.joint_err = np.zeros((n, 2))
         self.ee_err = np.zeros(n)
         self.contact = np.zeros((n, 2), dtype=np.bool_)
@@ -133,13 +130,16 @@ class PamArmCore:
         if self.config.control == "valves":
             u[:] = action
         else:
-            self.p_cmd += (action * self.config.dp_max_pa) @ EQ8_MIXING
-            np.clip(self.p_cmd, self._p_atm, self._p_atm + self._p_max_gauge, out=self.p_cmd)
-            u[:, :4] = self.p_cmd
+            pressure_commands(self.p_cmd, action, self.config.dp_max_pa, self._p_atm,
+                              self._p_atm + self._p_max_gauge, u)
         return u
 
     def step(self, action: np.ndarray) -> None:
-        """Advance every arm one control step under a validated action batch."""
+        """Advance every active arm (``batch.active``) one control step under a validated action batch.
+
+        An inactive arm must be given the neutral action (zeros): it then keeps its state, commands and
+        counters, and its observation is recomputed as it stands.
+        """
         u = self.command(action)
         if self.delay_steps:
             applied = self._queue[:, self._head].copy()
@@ -150,7 +150,7 @@ class PamArmCore:
         if self.config.control == "valves":
             count_toggles(applied, self.batch.u_old, self.toggles, self.valve_switches)
         self.batch.step(applied)
-        self.t += 1
+        self.t += self.batch.active
         self.observe()
 
     def observe(self) -> None:
@@ -160,12 +160,8 @@ class PamArmCore:
         compute_features(self.batch.state, self.batch.params, self.q_des, self.w_des, self.t,
                          self.episode_steps, self.lookahead, self.noise, self.noise_scale,
                          c.angle_resolution_rad, c.pressure_resolution_pa, self._p_max_gauge,
-                         self.air_prev, self.toggles, self.obs, self.terms, self.joint_err, self.ee_err,
-                         self.contact)
-
-    def rewards(self) -> np.ndarray:
-        """Weighted sum of the reward terms, shape (N,)."""
-        return self.terms @ self.weights
+                         self.air_prev, self.toggles, self.weights, self.obs, self.terms, self.reward,
+                         self.joint_err, self.ee_err, self.contact)
 
     def air_used_nl(self) -> np.ndarray:
         """Air drawn from the supply since reset [normal litres], shape (N,)."""

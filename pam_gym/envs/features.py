@@ -31,8 +31,8 @@ def _quantise(x, res):
 
 @njit(cache=True, error_model="numpy")
 def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, noise, noise_scale,
-                     angle_res, pressure_res, p_max_gauge, air_prev, toggles,
-                     obs, terms, joint_err, ee_err, contact):
+                     angle_res, pressure_res, p_max_gauge, air_prev, toggles, weights,
+                     obs, terms, reward, joint_err, ee_err, contact):
     """Fill obs, terms, joint_err, ee_err and contact for every arm i.
 
     state (N, N_STATE), params (N, N_PARAMS); q_des, w_des (N, H, 2) desired
@@ -40,8 +40,10 @@ def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, n
     index after the step; lookahead (L,) steps; noise (N, Kn, N_NOISE) standard normals (row t % Kn) and
     noise_scale (N_NOISE,) their standard deviations; angle_res, pressure_res quantisation [rad, Pa]
     (0 = off); p_max_gauge [Pa] pressure scale; air_prev (N,) air [kg] at the previous call, updated
-    to the current air; toggles (N,) valve switches this step. Outputs: obs (N, D) float32, terms (N, 5) raw reward terms, joint_err (N, 2)
-    true theta_d - theta [rad], ee_err (N,) [m], contact (N, 2) bool.
+    to the current air; toggles (N,) valve switches this step; weights (5,) reward weights. Outputs: obs
+    (N, D) float32, terms (N, 5) raw reward terms, reward (N,) their weighted sum (summed in a fixed
+    order, so a batch gives the same bits as single arms), joint_err (N, 2) true theta_d - theta [rad],
+    ee_err (N,) [m], contact (N, 2) bool.
     """
     n = state.shape[0]
     h = q_des.shape[1]
@@ -72,6 +74,10 @@ def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, n
         air_prev[i] = x[X_AIR]
         terms[i, 3] = -toggles[i] / 8.0
         terms[i, 4] = -((1.0 if c1 else 0.0) + (1.0 if c2 else 0.0))
+        r = 0.0
+        for k in range(terms.shape[1]):
+            r += weights[k] * terms[i, k]
+        reward[i] = r
         o = obs[i]
         for j in range(2):
             th = _quantise(x[X_THETA1 + j] + noise_scale[j] * row[j], angle_res)

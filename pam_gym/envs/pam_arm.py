@@ -9,45 +9,16 @@ import numpy as np
 from gymnasium import spaces
 
 from pam_gym.envs import observation as ob
+from pam_gym.envs.actions import action_space_for, validate_actions
 from pam_gym.envs.config import EnvConfig
 from pam_gym.envs.core import PamArmCore
 from pam_gym.envs.render import HumanWindow, draw_arm
 from pam_gym.sim.kinematics import forward
 
 
-def action_space_for(control: str) -> spaces.Space:
-    """The single-arm action space of a control mode."""
-    if control == "valves":
-        return spaces.MultiBinary(8)
-    return spaces.Box(-1.0, 1.0, (2,), np.float32)
-
-
 def observation_space_for(n_lookahead: int) -> spaces.Box:
     """The single-arm observation space with ``n_lookahead`` look-ahead points."""
     return spaces.Box(-ob.OBS_BOUND, ob.OBS_BOUND, (ob.obs_size(n_lookahead),), np.float32)
-
-
-def validate_actions(action, control: str, n: int) -> np.ndarray:
-    """Check an action batch and return it as float64 (n, act_dim); raise ValueError naming the problem.
-
-    valves: values must be exactly 0 or 1 (bool or numeric). pressure: finite; values outside [-1, 1]
-    are clipped to the Box (documented in PamArmEnv).
-    """
-    dim = 8 if control == "valves" else 2
-    a = np.asarray(action)
-    if a.dtype.kind not in "biuf":
-        raise ValueError(f"action must be numeric or bool, got dtype {a.dtype}")
-    if a.shape != (n, dim) and not (n == 1 and a.shape == (dim,)):
-        want = f"({dim},)" if n == 1 else f"({n}, {dim})"
-        raise ValueError(f"action must have shape {want} for control={control!r}, got {a.shape}")
-    a = a.reshape(n, dim).astype(np.float64)
-    if control == "valves":
-        if not ((a == 0.0) | (a == 1.0)).all():
-            raise ValueError(f"valve actions must be 0 or 1 (MultiBinary(8)), got {action!r}")
-        return a
-    if not np.isfinite(a).all():
-        raise ValueError(f"action contains NaN or inf: {action!r}")
-    return np.clip(a, -1.0, 1.0)
 
 
 class PamArmEnv(gym.Env):
@@ -176,7 +147,7 @@ class PamArmEnv(gym.Env):
             self._trace.append(self._ee_position())
             if self.render_mode == "human":
                 self.render()
-        return core.obs[0].copy(), float(core.rewards()[0]), False, False, core.info(0)
+        return core.obs[0].copy(), float(core.reward[0]), False, False, core.info(0)
 
     # ---- rendering ---------------------------------------------------------------------------------
     def _ee_position(self) -> np.ndarray:

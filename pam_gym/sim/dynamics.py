@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from .jit import kernel
+from .jit import inline
 
 from . import muscle
 from .params import (I_B1, I_B2, I_B_STOP, I_G, I_I1, I_I2, I_K_PRE, I_K_SPRING, I_K_STOP, I_L1, I_LC1,
@@ -34,7 +34,7 @@ N_INPUT = 8
 MODE_VALVES, MODE_PRESSURE = 0, 1
 
 
-@kernel
+@inline
 def end_stop_torque(theta, omega, lo, hi, P):
     """Torque [N m] of a stiff end stop at joint limits [lo, hi] rad (Hunt-Crossley contact).
 
@@ -50,7 +50,7 @@ def end_stop_torque(theta, omega, lo, hi, P):
     return 0.0
 
 
-@kernel
+@inline
 def gravity_torques(cos1, cos12, P):
     """Gravity terms G(q) [N m] of the two-link arm (gravity along -y), from cos(theta1), cos(theta1+theta2)."""
     g = P[I_G]
@@ -59,13 +59,13 @@ def gravity_torques(cos1, cos12, P):
     return g1, g2
 
 
-@kernel
+@inline
 def spring_torque(theta1, P):
     """Torque [N m] of the preloaded torsion spring K on joint 1."""
     return P[I_K_PRE] - P[I_K_SPRING] * theta1
 
 
-@kernel
+@inline
 def mass_matrix(cos2, P):
     """Entries m11, m12, m22 [kg m^2] of the symmetric mass matrix M(q), from cos(theta2)."""
     m2, l1, lc2 = P[I_M2], P[I_L1], P[I_LC2]
@@ -75,7 +75,7 @@ def mass_matrix(cos2, P):
     return m11, m12, m22
 
 
-@kernel
+@inline
 def rhs(x, u, mode, P, dx):
     """Write dx/dt (N_STATE,) of one arm at state x under input u (see module docstring) into dx."""
     th1, th2, w1, w2 = x[X_THETA1], x[X_THETA2], x[X_OMEGA1], x[X_OMEGA2]

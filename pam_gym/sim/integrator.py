@@ -48,16 +48,19 @@ def rk4_substep(x, u, mode, P, dt, k1, k2, k3, k4, xt):
         x[j] += dt / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
 
 
-def _step_batch(x, u_old, u_new, switch, P, mode, dt, n_sub, scratch):
-    """Advance all arms by n_sub RK4 substeps of dt [s].
+def _step_batch(x, u_old, u_new, switch, active, P, mode, dt, n_sub, scratch):
+    """Advance the active arms by n_sub RK4 substeps of dt [s]; the others keep their state.
 
     x: (N, N_STATE) float64, updated in place. u_old, u_new: (N, N_INPUT) float64 inputs before and from
-    substep switch[i] on. switch: (N,) int64 in [0, n_sub]. P: (N, N_PARAMS) float64 packed parameters.
+    substep switch[i] on. switch: (N,) int64 in [0, n_sub]. active: (N,) bool.
+    P: (N, N_PARAMS) float64 packed parameters.
     mode: MODE_VALVES or MODE_PRESSURE. scratch: (N, 5, N_STATE) float64 work space (no allocation in
     the loop, which would serialise the threads on the allocator).
     """
     n = x.shape[0]
     for i in prange(n):
+        if not active[i]:
+            continue
         w = scratch[i]
         xi = x[i]
         pi = P[i]

@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import math
 
-from .jit import kernel
+from .jit import inline
 
 from .params import (I_C_MUSCLE, I_D1, I_F_SCALE, I_FIBRE2, I_H_OFFSET, I_H_SLOPE, I_INV_PIN, I_P_ATM,
                      I_P_TH, I_V_DEAD)
 
-@kernel
+@inline
 def geometry(h, P):
     """Volume V [m^3] (paper eq. 10 plus dead volume) and dV/dh [m^2] of a muscle at length h [m].
 
@@ -40,20 +40,20 @@ def geometry(h, P):
     return k * h * poly + P[I_V_DEAD], k * (poly + h * (4.0 * d1 + 16.0 * d2) * dd2)
 
 
-@kernel
+@inline
 def force(p, dv_dh, hdot, P):
     """Pull force [N] at absolute pressure p [Pa], dV/dh [m^2] and length rate hdot [m/s]; never < 0."""
     f = P[I_F_SCALE] * (p - P[I_P_ATM] - P[I_P_TH]) * (-dv_dh) + P[I_C_MUSCLE] * hdot
     return f if f > 0.0 else 0.0
 
 
-@kernel
+@inline
 def length(i, theta1, theta2, P):
     """Length [m] of muscle i (0..3 = A, B, C, D) at joint angles theta1, theta2 [rad]."""
     return P[I_H_OFFSET + i] + P[I_H_SLOPE + i] * (theta2 if i < 2 else theta1)
 
 
-@kernel
+@inline
 def length_rate_per_joint_rate(i, P):
     """dh_i/dtheta [m/rad] of muscle i on its own joint (constant for a pulley)."""
     return P[I_H_SLOPE + i]

@@ -54,16 +54,18 @@ class ArmBatch:
         self.state = np.zeros((self.n, N_STATE))
         self.u_old = np.zeros((self.n, N_INPUT))
         self.switch = np.zeros(self.n, dtype=np.int64)
+        self.active = np.ones(self.n, dtype=np.bool_)
         self._scratch = np.zeros((self.n, 5, N_STATE))
         use_parallel = self.n >= PARALLEL_MIN_ARMS if parallel is None else parallel
         self._kernel = step_parallel if use_parallel else step_serial
 
     def step(self, u: np.ndarray) -> None:
-        """Advance every arm one control period under input u, shape (N, N_INPUT) float64.
+        """Advance every active arm one control period under input u, shape (N, N_INPUT) float64.
 
         The command of arm i takes effect at substep ``switch[i]``; before it, the previous command
-        (kept in ``u_old``) still acts. Afterwards ``u_old`` holds u.
+        (kept in ``u_old``) still acts. Arms with ``active[i]`` False are left as they are. Afterwards
+        ``u_old`` holds u.
         """
-        self._kernel(self.state, self.u_old, u, self.switch, self.params, self.mode, self.dt_s, self.n_sub,
+        self._kernel(self.state, self.u_old, u, self.switch, self.active, self.params, self.mode, self.dt_s, self.n_sub,
                      self._scratch)
         self.u_old[:] = u

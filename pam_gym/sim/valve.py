@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import math
 
-from .jit import kernel
+from .jit import inline
 
 from .params import I_B_VALVE, I_C_VALVE, I_INV_1MB, I_PATCH_A, I_PATCH_C, I_R_LAM, I_SQRT_T
 
 
-@kernel
+@inline
 def flow_function(r, P):
     """phi(r) [-] for pressure ratio r = p_down / p_up in [0, 1] with the valve constants of P."""
     b = P[I_B_VALVE]
@@ -35,7 +35,7 @@ def flow_function(r, P):
     return (P[I_PATCH_A] + P[I_PATCH_C] * u) * u
 
 
-@kernel
+@inline
 def mass_flow(p_from, p_to, P):
     """Mass flow [kg/s] through an open valve from p_from to p_to [Pa abs]; negative when p_to > p_from."""
     if p_from >= p_to:

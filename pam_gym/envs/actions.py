@@ -1,0 +1,68 @@
+"""Action spaces, validation and the pressure-mode command law (paper eqs. 7-8)."""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from numba import njit
+
+ACTION_DIMS = {"valves": 8, "pressure": 2}
+
+
+def action_space_for(control: str) -> spaces.Space:
+    """The single-arm action space of a control mode."""
+    if control == "valves":
+        return spaces.MultiBinary(8)
+    return spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+
+@njit(cache=True)
+def _check(a, binary):
+    """0 if every entry of a (N, D) is fine, 1 on NaN/inf, 2 on a non-binary valve entry."""
+    for v in a.flat:
+        if not np.isfinite(v):
+            return 1
+        if binary and v != 0.0 and v != 1.0:
+            return 2
+    return 0
+
+
+def validate_actions(action, control: str, n: int) -> np.ndarray:
+    """Check an action batch and return it as float64 (n, act_dim); raise ValueError naming the problem.
+
+    valves: values must be exactly 0 or 1 (bool or numeric). pressure: finite; values outside [-1, 1]
+    are clipped to the Box (documented in PamArmEnv). A single env (n = 1) also takes shape (act_dim,).
+    """
+    dim = ACTION_DIMS[control]
+    a = np.asarray(action)
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"action must be numeric or bool, got dtype {a.dtype}")
+    if a.shape != (n, dim) and not (n == 1 and a.shape == (dim,)):
+        want = f"({dim},)" if n == 1 else f"({n}, {dim})"
+        raise ValueError(f"action must have shape {want} for control={control!r}, got {a.shape}")
+    a = a.reshape(n, dim).astype(np.float64)
+    problem = _check(a, control == "valves")
+    if problem == 1:
+        raise ValueError(f"action contains NaN or inf: {action!r}")
+    if problem == 2:
+        raise ValueError(f"valve actions must be 0 or 1 (MultiBinary(8)), got {action!r}")
+    return a
+
+
+@njit(cache=True)
+def pressure_commands(p_cmd, action, dp_max, p_lo, p_hi, u):
+    """Paper eq. 8 on every arm: pD += dp1, pC -= dp1, pA += dp2, pB -= dp2, commands kept in [p_lo, p_hi].
+
+    p_cmd (N, 4) [Pa abs] is updated in place; action (N, 2) is clipped to [-1, 1] and scaled by dp_max
+    [Pa]; the new commands are written to u[:, :4].
+    """
+    for i in range(p_cmd.shape[0]):
+        dp1 = dp_max * min(max(action[i, 0], -1.0), 1.0)
+        dp2 = dp_max * min(max(action[i, 1], -1.0), 1.0)
+        p_cmd[i, 0] += dp2
+        p_cmd[i, 1] -= dp2
+        p_cmd[i, 2] -= dp1
+        p_cmd[i, 3] += dp1
+        for m in range(4):
+            p_cmd[i, m] = min(max(p_cmd[i, m], p_lo), p_hi)
+            u[i, m] = p_cmd[i, m]

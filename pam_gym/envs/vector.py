@@ -1,0 +1,129 @@
+"""PamArmVectorEnv: N arms stepped in one kernel call, a native Gymnasium 1.x VectorEnv.
+
+Sub-env i is seeded with ``seed + i`` (Gymnasium's convention for vector envs) and draws its episodes
+from its own generator exactly as a single :class:`PamArmEnv` does, so sub-env i reproduces, bit for bit,
+``PamArmEnv`` reset with ``seed + i`` and given the same actions. Episodes end by truncation after the
+task's ``max_episode_steps`` (the registration's, or the configuration's episode length), and sub-envs
+autoreset in Gymnasium's default NEXT_STEP mode: the step after an episode's last step returns the
+first observation of the new episode, with reward 0 and terminated = truncated = False, and ignores
+that step's action for the sub-env.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from pam_gym.envs.actions import action_space_for, validate_actions
+from pam_gym.envs.config import EnvConfig
+from pam_gym.envs.core import PamArmCore
+from pam_gym.envs.features import TERM_NAMES
+from pam_gym.envs.pam_arm import observation_space_for
+
+
+class PamArmVectorEnv(VectorEnv):
+    """``num_envs`` PamArm envs in one batch; takes every keyword argument of :class:`PamArmEnv`.
+
+    Args:
+        num_envs: number of sub-envs N.
+        max_episode_steps: truncation length (gym.make_vec passes the registration's); it must equal the
+            task's episode length at ``control_hz``, which None uses.
+        parallel: force the parallel (True) or serial (False) kernel; None picks by N.
+        **kwargs: as for PamArmEnv (``render_mode`` is not supported here).
+
+    Observations are float32 (N, obs_dim); actions (N, 8) valve bits or (N, 2) pressure deltas.
+    ``infos`` holds per-sub-env arrays: ``joint_error`` (N, 2) rad, ``ee_error`` (N,) m, ``pressures``
+    (N, 4) Pa, ``air_used`` (N,) NL, ``valve_switches`` (N,), ``contact`` (N, 2), ``time_s`` (N,), and
+    ``rewards`` a dict of (N,) raw terms.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None,
+                 parallel: bool | None = None, **kwargs: Any) -> None:
+        if not (isinstance(num_envs, int) and num_envs >= 1):
+            raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
+        if kwargs.get("render_mode") is not None:
+            raise ValueError("PamArmVectorEnv does not render; use PamArmEnv with render_mode")
+        self.config = EnvConfig.from_kwargs(**kwargs)
+        self.num_envs = num_envs
+        self._core = PamArmCore(self.config, num_envs, parallel=parallel)
+        self.max_episode_steps = self._core.episode_steps
+        if max_episode_steps is not None and max_episode_steps != self.max_episode_steps:
+            raise ValueError(
+                f"max_episode_steps={max_episode_steps} does not match this configuration's episode of "
+                f"{self.max_episode_steps} steps (task {self.config.task!r} at {self.config.control_hz} Hz); "
+                f"pass max_episode_steps={self.max_episode_steps} or leave it out")
+        self.single_action_space = action_space_for(self.config.control)
+        self.single_observation_space = observation_space_for(len(self.config.lookahead_steps))
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self._rngs: list[np.random.Generator] = [seeding.np_random()[0] for _ in range(num_envs)]
+        self._elapsed = np.zeros(num_envs, dtype=np.int64)
+        self._autoreset = np.zeros(num_envs, dtype=np.bool_)
+        self._needs_reset = True
+        self._false = np.zeros(num_envs, dtype=np.bool_)
+
+    def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
+        """Reset every sub-env; ``seed`` is an int (sub-env i gets seed + i), a list of N seeds, or None."""
+        seeds = self._seed_list(seed)
+        for i, s in enumerate(seeds):
+            if s is not None:
+                self._rngs[i] = seeding.np_random(s)[0]
+            self._core.reset_arm(i, self._rngs[i])
+        self._core.observe()
+        self._elapsed[:] = 0
+        self._autoreset[:] = False
+        self._needs_reset = False
+        return self._core.obs.copy(), self._infos()
+
+    def _seed_list(self, seed) -> list[int | None]:
+        if seed is None:
+            return [None] * self.num_envs
+        if isinstance(seed, (int, np.integer)):
+            return [int(seed) + i for i in range(self.num_envs)]
+        seeds = list(seed)
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"seed must be an int, None or a list of {self.num_envs} seeds, got {len(seeds)}")
+        return seeds
+
+    def step(self, actions):
+        if self._needs_reset:
+            raise RuntimeError("PamArmVectorEnv.step() called before reset()")
+        core = self._core
+        a = validate_actions(actions, self.config.control, self.num_envs)
+        done = self._autoreset
+        if done.any():
+            # Autoreset (NEXT_STEP): these sub-envs start a new episode and are not stepped.
+            for i in np.flatnonzero(done):
+                core.reset_arm(i, self._rngs[i])
+            a[done] = 0.0
+            core.batch.active[:] = ~done
+            core.step(a)
+            core.batch.active[:] = True
+        else:
+            core.step(a)
+        rewards = np.where(done, 0.0, core.reward)
+        self._elapsed = np.where(done, 0, self._elapsed + 1)
+        truncated = self._elapsed >= self.max_episode_steps
+        self._autoreset = truncated.copy()
+        return core.obs.copy(), rewards, self._false.copy(), truncated, self._infos()
+
+    def _infos(self) -> dict:
+        core = self._core
+        x = core.batch.state
+        return {
+            "rewards": {name: core.terms[:, k].copy() for k, name in enumerate(TERM_NAMES)},
+            "joint_error": core.joint_err.copy(),
+            "ee_error": core.ee_err.copy(),
+            "pressures": x[:, 4:8].copy(),
+            "air_used": core.air_used_nl(),
+            "valve_switches": core.valve_switches.copy(),
+            "contact": core.contact.copy(),
+            "time_s": core.t * core.control_period_s,
+        }
+

@@ -1,0 +1,196 @@
+"""The Gymnasium contract of PamArm (DESIGN.md section 4, issue 3): env checkers, registration,
+spaces, observation dtype and bounds, and truncation from the registration's max_episode_steps."""
+
+import subprocess
+import sys
+import textwrap
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium import spaces
+from gymnasium.utils.env_checker import check_env
+
+import pam_gym
+
+VARIANTS = sorted(pam_gym.VARIANTS)
+CONTROLS = ("valves", "pressure")
+
+#: Warnings SB3's check_env may emit that we accept, as (category, message substring) with the reason.
+#: Kept empty: PamArm passes SB3's checker without any warning.
+SB3_ALLOWED_WARNINGS: tuple[tuple[type[Warning], str], ...] = ()
+
+#: Every realism option switched on at once (noise, quantisation, delays, randomisation).
+REALISM = dict(angle_noise_rad=1e-3, rate_noise_rad_s=1e-2, pressure_noise_pa=500.0,
+               angle_resolution_rad=1e-4, pressure_resolution_pa=100.0, valve_dead_time_s=0.004,
+               action_latency_steps=2, randomize="default", pressure_lag_s=0.005)
+
+
+def _actions(env, n, seed=0):
+    env.action_space.seed(seed)
+    return [env.action_space.sample() for _ in range(n)]
+
+
+# ---- env checkers ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("control", CONTROLS)
+@pytest.mark.parametrize("env_id", VARIANTS)
+def test_gymnasium_check_env_without_warnings(env_id, control):
+    env = gym.make(env_id, control=control)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any warning of the checker fails the test
+        check_env(env.unwrapped)
+    env.close()
+
+
+@pytest.mark.parametrize("control", CONTROLS)
+def test_gymnasium_check_env_with_realism_options_and_rendering(control):
+    env = gym.make("PamArm-v0", control=control, render_mode="rgb_array", **REALISM)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)  # also checks the render() path and seeded-reset determinism
+    env.close()
+
+
+@pytest.mark.parametrize("control", CONTROLS)
+@pytest.mark.parametrize("env_id", VARIANTS)
+def test_sb3_check_env_without_warnings(env_id, control):
+    sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
+    env = gym.make(env_id, control=control)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sb3_checker.check_env(env, warn=True)
+    unexpected = [w for w in caught
+                  if not any(issubclass(w.category, cat) and text in str(w.message)
+                             for cat, text in SB3_ALLOWED_WARNINGS)]
+    assert not unexpected, [f"{w.category.__name__}: {w.message}" for w in unexpected]
+    env.close()
+
+
+# ---- registration ---------------------------------------------------------------------------------
+def test_registered_variants_match_VARIANTS():
+    for env_id, (task, steps) in pam_gym.VARIANTS.items():
+        spec = gym.spec(env_id)
+        assert spec.max_episode_steps == steps
+        assert spec.kwargs["task"] == task
+        env = gym.make(env_id)
+        assert env.unwrapped.config.task == task
+        assert env.unwrapped._core.episode_steps == steps
+        env.close()
+
+
+def test_make_with_module_prefix_in_fresh_interpreter():
+    script = textwrap.dedent("""
+        import importlib, sys, warnings
+        warnings.simplefilter("error")
+        import gymnasium as gym
+        assert "pam_gym" not in sys.modules
+        env = gym.make("pam_gym:PamArm-v0")
+        obs, info = env.reset(seed=0)
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        assert obs.shape == env.observation_space.shape, obs.shape
+        env.close()
+        # importing again, reloading and registering again change nothing and warn nothing
+        import pam_gym
+        specs = {k: gym.spec(k) for k in pam_gym.VARIANTS}
+        n = len(gym.registry)
+        importlib.reload(pam_gym)
+        pam_gym.register_envs()
+        pam_gym.register_envs()
+        assert len(gym.registry) == n
+        assert all(gym.spec(k) is s for k, s in specs.items())
+        print("OK")
+    """)
+    out = subprocess.run([sys.executable, "-W", "error", "-c", script], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().endswith("OK")
+
+
+def test_register_envs_is_idempotent_and_silent():
+    specs = {k: gym.spec(k) for k in pam_gym.VARIANTS}
+    n = len(gym.registry)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # gym.register warns when it overrides an id
+        pam_gym.register_envs()
+        pam_gym.register_envs()
+    assert len(gym.registry) == n
+    for env_id, spec in specs.items():
+        assert gym.spec(env_id) is spec
+
+
+# ---- spaces and observations ----------------------------------------------------------------------
+def test_action_spaces():
+    valves = gym.make("PamArm-v0")  # default control is valves
+    assert valves.action_space == spaces.MultiBinary(8)
+    pressure = gym.make("PamArm-v0", control="pressure")
+    assert pressure.action_space == spaces.Box(-1.0, 1.0, (2,), np.float32)
+    assert pressure.action_space.dtype == np.float32
+    valves.close()
+    pressure.close()
+
+
+@pytest.mark.parametrize("control", CONTROLS)
+@pytest.mark.parametrize("env_id", VARIANTS)
+def test_observations_float32_and_inside_space(env_id, control):
+    env = gym.make(env_id, control=control)
+    space = env.observation_space
+    assert isinstance(space, spaces.Box) and space.dtype == np.float32
+    assert space.shape == (19,)  # documented default: 14 + 2 * len(lookahead_steps) + 1
+    obs, _ = env.reset(seed=3)
+    assert obs.dtype == np.float32 and obs in space
+    for a in _actions(env, 60, seed=3):
+        obs, reward, terminated, truncated, _ = env.step(a)
+        assert obs.dtype == np.float32 and obs.shape == space.shape
+        assert obs in space
+        assert isinstance(reward, float) and np.isfinite(reward)
+        assert terminated is False and truncated is False
+    env.close()
+
+
+def test_observation_size_follows_lookahead_steps():
+    env = gym.make("PamArm-v0", lookahead_steps=(1, 2, 3, 4))
+    assert env.observation_space.shape == (14 + 8 + 1,)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (23,) and obs in env.observation_space
+    env.close()
+
+
+# ---- episode length ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("env_id", VARIANTS)
+def test_time_limit_truncates_at_registered_steps(env_id):
+    steps = pam_gym.VARIANTS[env_id][1]
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    closed = np.zeros(8, dtype=np.int8)
+    for k in range(1, steps + 1):
+        obs, _, terminated, truncated, info = env.step(closed)
+        assert terminated is False
+        assert truncated is (k == steps), k
+    assert obs[-1] == 0.0  # no time left
+    assert info["time_s"] == pytest.approx(steps / 100.0)
+    env.close()
+
+
+def test_mismatched_max_episode_steps_raises_at_reset():
+    env = gym.make("PamArm-v0", task="circle")  # circle lasts 2 s = 200 steps, the spec says 100
+    with pytest.raises(ValueError, match="max_episode_steps"):
+        env.reset(seed=0)
+    env.close()
+    env = gym.make("PamArm-v0", control_hz=50.0)  # 1 s at 50 Hz = 50 steps
+    with pytest.raises(ValueError, match="max_episode_steps=50"):
+        env.reset(seed=0)
+    env.close()
+
+
+def test_matching_max_episode_steps_works():
+    env = gym.make("PamArm-v0", task="circle", max_episode_steps=200)
+    env.reset(seed=0)
+    truncated = [env.step(np.zeros(8, dtype=np.int8))[3] for _ in range(200)]
+    assert truncated == [False] * 199 + [True]
+    env.close()
+    env = gym.make("PamArm-v0", control_hz=50.0, max_episode_steps=50)
+    env.reset(seed=0)
+    truncated = [env.step(np.zeros(8, dtype=np.int8))[3] for _ in range(50)]
+    assert truncated == [False] * 49 + [True]
+    env.close()
