@@ -15,6 +15,8 @@ Set order everywhere: NB, NS, Z, PS, PB (index 0..4); a rule table's crisp entri
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 SET_NAMES = ("NB", "NS", "Z", "PS", "PB")
@@ -121,8 +123,10 @@ class MamdaniInference:
     (agg @ moment_weights) / max(agg @ area_weights, eps), fixed trapezoid weights. It is 0 when
     nothing fires, which cannot happen when both inputs' memberships are partitions of unity.
 
-    Between the peaks of sets k and k+1 only those two output sets are non-zero, so agg is built one
-    such segment at a time from W_k and W_k+1 (3 array operations per segment, not 25 or 5).
+    Between the peaks of sets k and k+1 only those two output sets are non-zero (a `FivePartition`
+    property), so agg is built one such segment at a time from W_k and W_k+1: 3 array operations per
+    segment instead of 25 (or 5) over the whole grid. The weighted sums use numpy's own einsum loop in
+    grid order, so a sample's result is bit-identical whatever the batch size.
 
     Args:
         table: (5, 5) ints in -2..2; row = set of the first input, column = set of the second.
@@ -154,12 +158,9 @@ class MamdaniInference:
         self._segments = []  # (k, grid slice, mu_k (L, 1), mu_k+1 (L, 1)) for non-empty segments
         for k in range(4):
             points = np.flatnonzero(segment_of == k)
-            if points.size == 0:
-                continue
-            if (np.delete(mu[:, points], [k, k + 1], axis=0) != 0.0).any():
-                raise ValueError("output sets must overlap only with their neighbours")
-            self._segments.append((k, slice(points[0], points[-1] + 1),
-                                   mu[k, points][:, None], mu[k + 1, points][:, None]))
+            if points.size:
+                self._segments.append((k, slice(points[0], points[-1] + 1),
+                                      mu[k, points][:, None], mu[k + 1, points][:, None]))
 
     def __call__(self, strengths: np.ndarray) -> np.ndarray:
         """Crisp output (N,) in the units of u_max for rule strengths (N, 5, 5) in [0, 1]."""
@@ -242,14 +243,10 @@ def _centroid_weights(grid: np.ndarray) -> np.ndarray:
 
 
 def _finite_float(value: float, name: str) -> float:
-    """value as a float, or ValueError unless it is a finite real number (not a bool)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number, got {value!r}") from None
-    if isinstance(value, (bool, np.bool_)) or not np.isfinite(out):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    return out
+    """value as a float, or ValueError unless it is a finite real number (not a bool or a string)."""
+    if not isinstance(value, numbers.Real) or isinstance(value, (bool, np.bool_)) or not np.isfinite(value):
+        raise ValueError(f"{name} must be a finite real number, got {value!r}")
+    return float(value)
 
 
 def _positive_float(value: float, name: str) -> float:

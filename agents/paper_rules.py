@@ -37,7 +37,7 @@ TABLE2_PRESSURE = np.array(
         [-2, -2, -2, -1, 0],  # e NB: NB NB NB NS Z
         [-2, -1, -1, 0, 1],  # e NS: NB NS NS Z PS
         [-1, -1, 0, 1, 1],  # e Z:  NS NS Z PS PS
-        [-1, 0, 1, 1, 2],  # e PS: NS Z PS PS PB
+        [-1, 0, 1, 2, 2],  # e PS: NS Z PS PS PB
         [0, 1, 2, 2, 2],  # e PB: Z PS PB PB PB
     ],
     dtype=np.int64,

@@ -9,7 +9,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from types import MappingProxyType
 from typing import Any, Mapping
 
 from pam_gym.sim import DEFAULT_DT_S, PamArmParams
@@ -19,12 +18,11 @@ CONTROLS = ("valves", "pressure")
 RENDER_MODES = ("rgb_array", "human")
 
 #: Reward terms and their default weights (see PamArmEnv's docstring for the raw terms).
-DEFAULT_REWARD_WEIGHTS = MappingProxyType({
-    "tracking": 1.0, "ee_tracking": 0.0, "air": 0.05, "switching": 0.01, "contact": 1.0})
+DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "ee_tracking": 0.0, "air": 0.05, "switching": 0.01, "contact": 1.0}
 
 #: Parameters that may be randomised, as "group.field", and the default ranges of the multiplicative
 #: factor drawn once per episode (``randomize="default"``).
-DEFAULT_RANDOMIZATION = MappingProxyType({
+DEFAULT_RANDOMIZATION = {
     "arm.m1_kg": (0.9, 1.1),
     "arm.m2_kg": (0.8, 1.2),
     "muscle.damping_n_s_per_m": (0.5, 1.5),
@@ -32,7 +30,7 @@ DEFAULT_RANDOMIZATION = MappingProxyType({
     "muscle.dead_volume_m3": (0.5, 2.0),
     "pneumatic.sonic_conductance_m3_per_s_pa": (0.8, 1.2),
     "pneumatic.supply_gauge_pa": (0.9, 1.0),
-})
+}
 
 
 def randomizable_fields() -> list[str]:
@@ -41,6 +39,15 @@ def randomizable_fields() -> list[str]:
     return sorted(f"{g.name}.{f.name}" for g in dataclasses.fields(base)
                   for f in dataclasses.fields(getattr(base, g.name))
                   if isinstance(getattr(getattr(base, g.name), f.name), float))
+
+
+def _mapping(name: str, value) -> dict:
+    """``value`` (a mapping or None) as a dict, else ValueError naming ``name``."""
+    if value is None:
+        return {}
+    if not isinstance(value, Mapping):
+        raise ValueError(f"{name} must be a dict or None, got {value!r}")
+    return dict(value)
 
 
 def _nonneg(name: str, value: float) -> float:
@@ -91,7 +98,7 @@ class EnvConfig:
             raise ValueError(f"control must be one of {list(CONTROLS)}, got {self.control!r}")
         if self.task not in TASKS:
             raise ValueError(f"task must be one of {sorted(TASKS)}, got {self.task!r}")
-        set_("task_kwargs", MappingProxyType(dict(self.task_kwargs or {})))
+        set_("task_kwargs", _mapping("task_kwargs", self.task_kwargs))
         make_task(self.task, **self.task_kwargs)  # validates the task's own kwargs
         hz = float(self.control_hz)
         if not (math.isfinite(hz) and hz > 0):
@@ -105,11 +112,11 @@ class EnvConfig:
             raise ValueError(f"the control period 1/control_hz = {1 / hz} s must be a whole number of "
                              f"physics steps dt_s = {dt} s (e.g. control_hz in 1000, 500, 250, 200, 100, 50)")
         weights = dict(DEFAULT_REWARD_WEIGHTS)
-        for name, w in dict(self.reward_weights or {}).items():
+        for name, w in _mapping("reward_weights", self.reward_weights).items():
             if name not in weights:
                 raise ValueError(f"unknown reward term {name!r} in reward_weights; valid: {list(weights)}")
             weights[name] = _nonneg(f"reward_weights[{name!r}]", w)
-        set_("reward_weights", MappingProxyType(weights))
+        set_("reward_weights", weights)
         for name in ("dp_max_pa", "pressure_lag_s", "angle_noise_rad", "rate_noise_rad_s",
                      "pressure_noise_pa", "angle_resolution_rad", "pressure_resolution_pa",
                      "valve_dead_time_s"):
@@ -137,22 +144,25 @@ class EnvConfig:
     @staticmethod
     def _check_randomize(value):
         if value is None:
-            return MappingProxyType({})
+            return {}
         if isinstance(value, str):
             if value != "default":
                 raise ValueError(f"randomize must be None, 'default' or a dict, got {value!r}")
-            return DEFAULT_RANDOMIZATION
+            return dict(DEFAULT_RANDOMIZATION)
         valid = randomizable_fields()
         out = {}
-        for key, rng in dict(value).items():
+        for key, rng in _mapping("randomize", value).items():
             if key not in valid:
                 raise ValueError(f"randomize: unknown parameter {key!r}; valid: {valid}")
-            lo, hi = (float(v) for v in rng)
+            try:
+                lo, hi = (float(v) for v in rng)
+            except (TypeError, ValueError):
+                lo = hi = math.nan
             if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo <= hi):
                 raise ValueError(f"randomize[{key!r}] must be a factor range (lo, hi) with 0 < lo <= hi, "
                                  f"got {rng!r}")
             out[key] = (lo, hi)
-        return MappingProxyType(out)
+        return out
 
     @property
     def substeps(self) -> int:

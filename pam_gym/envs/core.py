@@ -119,6 +119,29 @@ class PamArmCore:
             u[:4] = self.p_cmd[i]
         return u
 
+    # ---- snapshots ---------------------------------------------------------------------------------
+    _PER_ARM = ("q_des", "w_des", "noise", "t", "_queue", "p_cmd", "air_prev", "valve_switches", "toggles",
+                "obs", "terms", "reward", "joint_err", "ee_err", "contact")
+
+    def get_state(self) -> dict:
+        """A deep snapshot of everything that evolves (all arms), for :meth:`set_state`."""
+        snap = {name: getattr(self, name).copy() for name in self._PER_ARM}
+        snap.update(state=self.batch.state.copy(), u_old=self.batch.u_old.copy(),
+                    params=self.batch.params.copy(), head=self._head,
+                    arm_params=list(self.arm_params), trajectories=list(self.trajectories))
+        return snap
+
+    def set_state(self, snap: dict) -> None:
+        """Restore a snapshot taken by :meth:`get_state` of a core with the same configuration."""
+        for name in self._PER_ARM:
+            getattr(self, name)[:] = snap[name]
+        self.batch.state[:] = snap["state"]
+        self.batch.u_old[:] = snap["u_old"]
+        self.batch.params[:] = snap["params"]
+        self._head = snap["head"]
+        self.arm_params = list(snap["arm_params"])
+        self.trajectories = list(snap["trajectories"])
+
     # ---- step --------------------------------------------------------------------------------------
     def command(self, action: np.ndarray) -> np.ndarray:
         """Simulator input (N, N_INPUT) for a validated action batch, before the delay line.

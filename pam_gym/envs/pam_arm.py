@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 import gymnasium as gym
@@ -14,6 +15,23 @@ from pam_gym.envs.config import EnvConfig
 from pam_gym.envs.core import PamArmCore
 from pam_gym.envs.render import HumanWindow, draw_arm
 from pam_gym.sim.kinematics import forward
+
+
+def _time_limit_steps(env: gym.Env) -> int | None:
+    """max_episode_steps of the TimeLimit wrapper whose reset() is calling ``env.reset()``, if any.
+
+    gym.make gives the unwrapped env a spec with max_episode_steps=None (Gymnasium >= 1.0 keeps the
+    value on the TimeLimit wrapper only), so the wrappers on the call stack are where it can be read.
+    """
+    frame = sys._getframe(2)
+    for _ in range(32):
+        if frame is None:
+            return None
+        obj = frame.f_locals.get("self")
+        if isinstance(obj, gym.wrappers.TimeLimit) and obj.unwrapped is env:
+            return obj._max_episode_steps
+        frame = frame.f_back
+    return None
 
 
 def observation_space_for(n_lookahead: int) -> spaces.Box:
@@ -126,6 +144,8 @@ class PamArmEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         spec_steps = getattr(self.spec, "max_episode_steps", None) if self.spec is not None else None
+        if spec_steps is None and self.spec is not None:  # made by gym.make: the TimeLimit holds it
+            spec_steps = _time_limit_steps(self)
         if spec_steps is not None and spec_steps != self._core.episode_steps:
             raise ValueError(
                 f"max_episode_steps={spec_steps} does not match this configuration's episode of "
@@ -148,6 +168,25 @@ class PamArmEnv(gym.Env):
             if self.render_mode == "human":
                 self.render()
         return core.obs[0].copy(), float(core.reward[0]), False, False, core.info(0)
+
+    # ---- snapshots ---------------------------------------------------------------------------------
+    def get_state(self) -> dict:
+        """Snapshot of the episode (simulator, commands, delay line, RNG, trace) for :meth:`set_state`.
+
+        Restoring it makes the env continue exactly as it would have from this point, which serves
+        search-based controllers and debugging. The snapshot holds copies; it stays valid after steps.
+        """
+        if self._needs_reset:
+            raise RuntimeError("get_state() needs an episode: call reset() first")
+        return {"core": self._core.get_state(), "rng": self.np_random.bit_generator.state,
+                "trace": list(self._trace)}
+
+    def set_state(self, state: dict) -> None:
+        """Restore a snapshot from :meth:`get_state` of an env with the same configuration."""
+        self._core.set_state(state["core"])
+        self.np_random.bit_generator.state = state["rng"]
+        self._trace = list(state["trace"])
+        self._needs_reset = False
 
     # ---- rendering ---------------------------------------------------------------------------------
     def _ee_position(self) -> np.ndarray:

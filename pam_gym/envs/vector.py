@@ -3,10 +3,15 @@
 Sub-env i is seeded with ``seed + i`` (Gymnasium's convention for vector envs) and draws its episodes
 from its own generator exactly as a single :class:`PamArmEnv` does, so sub-env i reproduces, bit for bit,
 ``PamArmEnv`` reset with ``seed + i`` and given the same actions. Episodes end by truncation after the
-task's ``max_episode_steps`` (the registration's, or the configuration's episode length), and sub-envs
-autoreset in Gymnasium's default NEXT_STEP mode: the step after an episode's last step returns the
-first observation of the new episode, with reward 0 and terminated = truncated = False, and ignores
-that step's action for the sub-env.
+task's ``max_episode_steps`` (the registration's, or the configuration's episode length). Sub-envs
+autoreset in one of Gymnasium's modes (``autoreset_mode``):
+
+- "next_step" (default, Gymnasium's): the step after an episode's last step returns the first
+  observation of the new episode, with reward 0 and terminated = truncated = False, and ignores that
+  step's action for the sub-env.
+- "same_step": the last step of an episode already returns the new episode's first observation; the
+  last observation is in ``infos["final_obs"]`` (object array, set where ``infos["_final_obs"]``).
+  This is the convention of Stable-Baselines3 (see ``baselines.sb3_vec_env``).
 """
 
 from __future__ import annotations
@@ -44,9 +49,13 @@ class PamArmVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None,
-                 parallel: bool | None = None, **kwargs: Any) -> None:
+                 parallel: bool | None = None, autoreset_mode: str = "next_step", **kwargs: Any) -> None:
         if not (isinstance(num_envs, int) and num_envs >= 1):
             raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
+        modes = {"next_step": AutoresetMode.NEXT_STEP, "same_step": AutoresetMode.SAME_STEP}
+        if autoreset_mode not in modes:
+            raise ValueError(f"autoreset_mode must be one of {list(modes)}, got {autoreset_mode!r}")
+        self.metadata = {**self.metadata, "autoreset_mode": modes[autoreset_mode]}
         if kwargs.get("render_mode") is not None:
             raise ValueError("PamArmVectorEnv does not render; use PamArmEnv with render_mode")
         self.config = EnvConfig.from_kwargs(**kwargs)
@@ -110,8 +119,19 @@ class PamArmVectorEnv(VectorEnv):
         rewards = np.where(done, 0.0, core.reward)
         self._elapsed = np.where(done, 0, self._elapsed + 1)
         truncated = self._elapsed >= self.max_episode_steps
-        self._autoreset = truncated.copy()
-        return core.obs.copy(), rewards, self._false.copy(), truncated, self._infos()
+        if self.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP:
+            self._autoreset = truncated.copy()
+            return core.obs.copy(), rewards, self._false.copy(), truncated, self._infos()
+        infos = self._infos()
+        if truncated.any():
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i in np.flatnonzero(truncated):
+                final_obs[i] = core.obs[i].copy()
+                core.reset_arm(i, self._rngs[i])
+            self._elapsed[truncated] = 0
+            core.observe()  # first observations of the new episodes; the others are unchanged
+            infos["final_obs"], infos["_final_obs"] = final_obs, truncated.copy()
+        return core.obs.copy(), rewards, self._false.copy(), truncated, infos
 
     def _infos(self) -> dict:
         core = self._core

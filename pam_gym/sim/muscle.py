@@ -5,7 +5,8 @@ d2(h) = sqrt(B^2 - h^2) / (pi n) (eq. 9) and the barrel volume is
 V(h) = pi h / 60 (3 d1^2 + 4 d1 d2 + 8 d2^2) (eq. 10) plus a dead volume.
 
 Force by virtual work on that same volume:
-    F = s (p - p_atm - p_th) (-dV/dh) + c dh/dt,   F >= 0 (a muscle only pulls).
+    F = s (p - p_atm - p_th) (-dV/dh) + c dh/dt,   F >= 0 (a muscle only pulls),
+with F = 0 at or below the threshold and |c dh/dt| bounded by the pressure term (see ``force``).
 The paper's eq. 2, F = k (h - h0) + c dh/dt, is this law's local linearisation at fixed pressure,
 with k = dF/dh = -s (p - p_atm - p_th) d^2V/dh^2 (see ``tests/test_muscle.py``).
 
@@ -42,9 +43,18 @@ def geometry(h, P):
 
 @inline
 def force(p, dv_dh, hdot, P):
-    """Pull force [N] at absolute pressure p [Pa], dV/dh [m^2] and length rate hdot [m/s]; never < 0."""
-    f = P[I_F_SCALE] * (p - P[I_P_ATM] - P[I_P_TH]) * (-dv_dh) + P[I_C_MUSCLE] * hdot
-    return f if f > 0.0 else 0.0
+    """Pull force [N] at absolute pressure p [Pa], dV/dh [m^2] and length rate hdot [m/s]; never < 0.
+
+    Zero at or below the threshold pressure and past the zero-force contraction (dV/dh >= 0), whatever
+    hdot: a slack muscle neither pulls nor damps. The damping term is bounded by the pressure term,
+    |c hdot| <= s (p - p_atm - p_th) (-dV/dh), which keeps the force continuous at the threshold.
+    """
+    dp = p - P[I_P_ATM] - P[I_P_TH]
+    if dp <= 0.0 or dv_dh >= 0.0:
+        return 0.0
+    f_p = P[I_F_SCALE] * dp * (-dv_dh)
+    f_c = P[I_C_MUSCLE] * hdot
+    return f_p + min(max(f_c, -f_p), f_p)
 
 
 @inline

@@ -56,8 +56,7 @@ class ArmBatch:
         self.switch = np.zeros(self.n, dtype=np.int64)
         self.active = np.ones(self.n, dtype=np.bool_)
         self._scratch = np.zeros((self.n, 5, N_STATE))
-        use_parallel = self.n >= PARALLEL_MIN_ARMS if parallel is None else parallel
-        self._kernel = step_parallel if use_parallel else step_serial
+        self.parallel = self.n >= PARALLEL_MIN_ARMS if parallel is None else bool(parallel)
 
     def step(self, u: np.ndarray) -> None:
         """Advance every active arm one control period under input u, shape (N, N_INPUT) float64.
@@ -66,6 +65,7 @@ class ArmBatch:
         (kept in ``u_old``) still acts. Arms with ``active[i]`` False are left as they are. Afterwards
         ``u_old`` holds u.
         """
-        self._kernel(self.state, self.u_old, u, self.switch, self.active, self.params, self.mode, self.dt_s, self.n_sub,
+        kernel = step_parallel if self.parallel else step_serial
+        kernel(self.state, self.u_old, u, self.switch, self.active, self.params, self.mode, self.dt_s, self.n_sub,
                      self._scratch)
         self.u_old[:] = u

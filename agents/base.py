@@ -1,0 +1,85 @@
+"""The one interface every controller has, and the registry that builds them by name.
+
+An agent maps observations to actions for a batch of arms::
+
+    agent = agents.make("fuzzy-valve", env)        # env, or (observation_space, action_space)
+    agent.reset(seed=0)
+    action = agent.act(obs)                        # obs (obs_dim,) -> (act_dim,); (N, obs_dim) -> (N, act_dim)
+
+Agents use only what the env exposes in the observation (decoded with ``pam_gym.envs.observation``),
+never private simulator state.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import Any, Callable
+
+import numpy as np
+from gymnasium import spaces
+
+
+def spaces_of(env_or_spaces) -> tuple[spaces.Space, spaces.Space]:
+    """(single observation space, single action space) of an env, a vector env, or a pair of spaces."""
+    if isinstance(env_or_spaces, tuple):
+        return env_or_spaces
+    obs = getattr(env_or_spaces, "single_observation_space", None) or env_or_spaces.observation_space
+    act = getattr(env_or_spaces, "single_action_space", None) or env_or_spaces.action_space
+    return obs, act
+
+
+def control_of(action_space: spaces.Space) -> str:
+    """"valves" for MultiBinary(8), "pressure" for Box(2,); ValueError otherwise."""
+    if isinstance(action_space, spaces.MultiBinary) and action_space.shape == (8,):
+        return "valves"
+    if isinstance(action_space, spaces.Box) and action_space.shape == (2,):
+        return "pressure"
+    raise ValueError(f"not a PamArm action space: {action_space}")
+
+
+class Agent(ABC):
+    """A controller for PamArm: ``reset`` at episode start, ``act`` on single or batched observations."""
+
+    def __init__(self, observation_space: spaces.Space, action_space: spaces.Space) -> None:
+        self.observation_space = observation_space
+        self.action_space = action_space
+        self.control = control_of(action_space)
+
+    def reset(self, seed: int | None = None) -> None:
+        """Forget the episode so far (integrators, filters, hysteresis); ``seed`` for stochastic agents."""
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """Action for obs (obs_dim,) or a batch (N, obs_dim); same leading shape out."""
+        obs = np.asarray(obs, dtype=np.float64)
+        single = obs.ndim == 1
+        batch = obs[None] if single else obs
+        if batch.ndim != 2 or batch.shape[1] != self.observation_space.shape[0]:
+            raise ValueError(f"obs must have shape ({self.observation_space.shape[0]},) or "
+                             f"(N, {self.observation_space.shape[0]}), got {obs.shape}")
+        out = self._act_batch(batch)
+        return out[0] if single else out
+
+    @abstractmethod
+    def _act_batch(self, obs: np.ndarray) -> np.ndarray:
+        """Actions (N, act_dim) for float64 observations (N, obs_dim): int8 bits or float32 deltas."""
+
+
+_REGISTRY: dict[str, Callable[..., Agent]] = {}
+
+
+def register(name: str, factory: Callable[..., Agent]) -> None:
+    """Make ``factory(observation_space, action_space, **params)`` available as ``make(name, ...)``."""
+    _REGISTRY[name] = factory
+
+
+def names() -> list[str]:
+    """Registered agent names."""
+    return sorted(_REGISTRY)
+
+
+def make(name: str, env_or_spaces, **params: Any) -> Agent:
+    """Build agent ``name`` for an env (or (observation_space, action_space)); ValueError if unknown."""
+    if name not in _REGISTRY:
+        raise ValueError(f"unknown agent {name!r}; valid: {names()}")
+    obs_space, act_space = spaces_of(env_or_spaces)
+    return _REGISTRY[name](obs_space, act_space, **params)

@@ -1,0 +1,72 @@
+"""A Stable-Baselines3 VecEnv over the native batched PamArm env (one kernel call per step).
+
+``PamArmSB3VecEnv(num_envs=N, env_id="PamArm-v0", **env_kwargs)`` behaves like SB3's DummyVecEnv over N
+``gym.make(env_id, **env_kwargs)`` envs: auto-reset in the same step, ``infos[i]["terminal_observation"]``
+and ``infos[i]["TimeLimit.truncated"]`` at episode ends, seeds from ``seed()`` used at the next reset.
+It works under VecNormalize and VecMonitor.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv
+
+import pam_gym
+from pam_gym.envs.vector import PamArmVectorEnv
+
+
+class PamArmSB3VecEnv(VecEnv):
+    """SB3 VecEnv of ``num_envs`` PamArm envs of variant ``env_id`` with ``env_kwargs``."""
+
+    def __init__(self, num_envs: int, env_id: str = "PamArm-v0", **env_kwargs: Any) -> None:
+        if env_id not in pam_gym.VARIANTS:
+            raise ValueError(f"env_id must be one of {sorted(pam_gym.VARIANTS)}, got {env_id!r}")
+        spec = gym.spec(env_id)
+        kwargs = {**spec.kwargs, **env_kwargs}
+        self.venv = PamArmVectorEnv(num_envs, autoreset_mode="same_step", **kwargs)
+        self.render_mode = None
+        super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
+        self._actions: np.ndarray | None = None
+
+    def reset(self) -> np.ndarray:
+        seeds = self._seeds if any(s is not None for s in self._seeds) else None
+        obs, _ = self.venv.reset(seed=seeds)
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self):
+        obs, rewards, terminated, truncated, infos = self.venv.step(self._actions)
+        dones = terminated | truncated
+        out = [{} for _ in range(self.num_envs)]
+        for i in np.flatnonzero(dones):
+            out[i]["terminal_observation"] = infos["final_obs"][i]
+            out[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+        return obs, rewards.astype(np.float32), dones, out
+
+    def close(self) -> None:
+        self.venv.close()
+
+    # ---- attribute access, as SB3 expects of every VecEnv (one shared configuration) --------------
+    def get_attr(self, attr_name: str, indices=None) -> list[Any]:
+        value = getattr(self, attr_name) if attr_name == "render_mode" else getattr(self.venv, attr_name)
+        return [value for _ in self._get_indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        raise AttributeError("PamArmSB3VecEnv sub-envs share one configuration; set_attr is not supported")
+
+    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
+        method = getattr(self.venv, method_name)
+        return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices=None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        return super().seed(seed)

@@ -1,0 +1,166 @@
+"""Parameters: defaults are valid, bad values raise a ValueError naming the field, pack() is complete."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from pam_gym.sim import params as prm
+from pam_gym.sim.params import ArmParams, MuscleParams, PamArmParams, PneumaticParams, pack
+
+CLASSES = (MuscleParams, PneumaticParams, ArmParams)
+
+
+def _numbers(obj):
+    """(name, value) of every number of a parameter dataclass, tuple fields element by element."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if isinstance(value, tuple):
+            for k, v in enumerate(value):
+                yield f"{f.name}[{k}]", v
+        else:
+            yield f.name, value
+
+
+def test_defaults_construct_and_every_number_is_finite():
+    p = PamArmParams()
+    for part in (p.muscle, p.pneumatic, p.arm):
+        for name, value in _numbers(part):
+            assert isinstance(value, (int, float)) and math.isfinite(value), (type(part).__name__, name, value)
+    derived = (p.muscle.fibre_length_m, p.muscle.turns, p.pneumatic.supply_pa)
+    assert all(math.isfinite(v) and v > 0 for v in derived)
+    # The braid is longer than the muscle (B > h_max), so d2 > 0 over the whole working range.
+    assert p.muscle.fibre_length_m > p.muscle.rest_length_m
+
+
+def _non_finite_cases():
+    for cls in CLASSES:
+        default = cls()
+        for f in dataclasses.fields(cls):
+            value = getattr(default, f.name)
+            for bad in (math.nan, math.inf, -math.inf):
+                if isinstance(value, tuple):
+                    for k in range(len(value)):
+                        new = tuple(bad if j == k else v for j, v in enumerate(value))
+                        yield pytest.param(cls, f.name, new, id=f"{cls.__name__}.{f.name}[{k}]={bad}")
+                else:
+                    yield pytest.param(cls, f.name, bad, id=f"{cls.__name__}.{f.name}={bad}")
+
+
+@pytest.mark.parametrize("cls, name, value", list(_non_finite_cases()))
+def test_non_finite_value_anywhere_raises_naming_the_field(cls, name, value):
+    with pytest.raises(ValueError, match=rf"{cls.__name__}\.{name}\b"):
+        cls(**{name: value})
+
+
+BAD = [
+    # (class, field, value): physically impossible or outside the model's validity
+    (ArmParams, "m1_kg", -1.0),  # negative mass
+    (ArmParams, "m2_kg", 0.0),
+    (ArmParams, "l1_m", -0.52),
+    (ArmParams, "l2_m", 0.0),
+    (ArmParams, "gravity_m_per_s2", -9.81),
+    (ArmParams, "joint_damping_nm_s", (-0.05, 0.02)),
+    (ArmParams, "pulley_radius_m", (0.034, 0.0)),
+    (ArmParams, "pulley_radius_m", (0.034,)),
+    (ArmParams, "theta_max_deg", (50.0, 30.0)),  # max below min on joint 2
+    (ArmParams, "stop_stiffness_nm_per_rad", 0.0),
+    (ArmParams, "stop_damping_nm_s_per_rad2", -1.0),
+    (ArmParams, "spring_stiffness_nm_per_rad", -1.0),
+    (ArmParams, "rest_slack_m", -0.001),
+    (MuscleParams, "braid_angle_deg", 0.0),  # B = h_max / cos(0) = h_max: no braid to contract
+    (MuscleParams, "braid_angle_deg", -25.0),
+    (MuscleParams, "braid_angle_deg", 60.0),
+    (MuscleParams, "rest_length_m", 0.0),
+    (MuscleParams, "cap_diameter_m", -0.025),
+    (MuscleParams, "threshold_pa", -1.0),
+    (MuscleParams, "threshold_pa", 4.0e5),  # above the maximum working pressure
+    (MuscleParams, "dead_volume_m3", -1e-6),
+    (MuscleParams, "damping_n_s_per_m", -1.0),
+    (MuscleParams, "force_scale", 0.0),
+    (MuscleParams, "max_gauge_pa", 0.0),
+    (PneumaticParams, "supply_gauge_pa", -0.5e5),  # supply below the atmosphere
+    (PneumaticParams, "supply_gauge_pa", 0.0),
+    (PneumaticParams, "p_atm_pa", 0.0),
+    (PneumaticParams, "temperature_k", -20.0),
+    (PneumaticParams, "sonic_conductance_m3_per_s_pa", 0.0),
+    (PneumaticParams, "critical_ratio", 1.0),
+    (PneumaticParams, "critical_ratio", -0.1),
+    (PneumaticParams, "laminar_ratio", 0.2),  # below the critical ratio 0.3
+    (PneumaticParams, "laminar_ratio", 1.0),
+    (PneumaticParams, "pressure_lag_s", -0.01),
+]
+
+
+@pytest.mark.parametrize("cls, name, value", BAD, ids=[f"{c.__name__}.{n}={v}" for c, n, v in BAD])
+def test_bad_value_raises_naming_the_field(cls, name, value):
+    with pytest.raises(ValueError, match=rf"{cls.__name__}\.{name}\b"):
+        cls(**{name: value})
+
+
+def test_braid_angle_range_keeps_fibre_longer_than_muscle():
+    for angle in (5.0, 20.0, 28.6, 50.0):
+        m = MuscleParams(braid_angle_deg=angle)
+        assert m.fibre_length_m > m.rest_length_m
+        # d2 = d1 at rest length (DESIGN 3.1): sqrt(B^2 - h_max^2) / (pi n) = d1
+        d2 = math.sqrt(m.fibre_length_m**2 - m.rest_length_m**2) / (math.pi * m.turns)
+        assert d2 == pytest.approx(m.cap_diameter_m, rel=1e-12)
+
+
+def test_supply_below_threshold_raises_naming_supply():
+    pneumatic = PneumaticParams(supply_gauge_pa=0.2e5)  # valid alone, but below the 0.3 bar threshold
+    with pytest.raises(ValueError, match=r"PneumaticParams\.supply_gauge_pa\b"):
+        PamArmParams(pneumatic=pneumatic)
+
+
+def test_pulley_so_big_that_muscles_over_contract_raises_naming_pulley():
+    # Joint 1 spans 95 deg: r = 0.05 m contracts the muscles by (0.002 + 0.05 * 1.658) / 0.235 = 36 %.
+    with pytest.raises(ValueError, match=r"ArmParams\.pulley_radius_m\b.*joint 1"):
+        PamArmParams(arm=ArmParams(pulley_radius_m=(0.05, 0.0322)))
+    with pytest.raises(ValueError, match=r"ArmParams\.pulley_radius_m\b.*joint 2"):
+        PamArmParams(arm=ArmParams(pulley_radius_m=(0.034, 0.05)))
+    # The same muscle with a longer rest length is fine: the check is on the contraction ratio.
+    PamArmParams(muscle=MuscleParams(rest_length_m=0.4), arm=ArmParams(pulley_radius_m=(0.05, 0.0322)))
+
+
+def test_params_are_frozen():
+    p = PamArmParams()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        p.arm.m1_kg = 2.0  # type: ignore[misc]
+
+
+def test_index_constants_are_a_permutation_of_the_packed_vector():
+    names = [n for n in dir(prm) if n.startswith("I_") and n not in ("I_H_OFFSET", "I_H_SLOPE")]
+    idx = [getattr(prm, n) for n in names]
+    idx += [prm.I_H_OFFSET + i for i in range(4)] + [prm.I_H_SLOPE + i for i in range(4)]
+    assert sorted(idx) == list(range(prm.N_PARAMS))
+
+
+def test_pack_gives_n_params_finite_values_in_si_units():
+    p = PamArmParams()
+    v = pack(p)
+    assert v.shape == (prm.N_PARAMS,) and v.dtype == np.float64
+    assert np.all(np.isfinite(v))
+    assert v[prm.I_M1] == p.arm.m1_kg and v[prm.I_M2] == p.arm.m2_kg
+    assert v[prm.I_P_SUPPLY] == p.pneumatic.p_atm_pa + p.pneumatic.supply_gauge_pa
+    assert v[prm.I_TH_MAX2] == pytest.approx(math.radians(p.arm.theta_max_deg[1]), rel=1e-15)
+    assert v[prm.I_RT] == pytest.approx(prm.R_AIR_J_PER_KG_K * p.pneumatic.temperature_k, rel=1e-15)
+    assert v[prm.I_I1] == pytest.approx(p.arm.m1_kg * p.arm.l1_m**2 / 12.0, rel=1e-15)  # uniform rod
+    # Muscle lengths at the joint limits: the lengthened muscle is rest_slack short of rest length.
+    h0 = p.muscle.rest_length_m - p.arm.rest_slack_m
+    lo, hi = np.radians(p.arm.theta_min_deg), np.radians(p.arm.theta_max_deg)
+    for i, (j, at) in enumerate(((1, lo), (1, hi), (0, lo), (0, hi))):
+        h = v[prm.I_H_OFFSET + i] + v[prm.I_H_SLOPE + i] * at[j]
+        assert h == pytest.approx(h0, abs=1e-15)
+
+
+def test_pack_of_randomised_params_is_finite():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        p = PamArmParams(
+            muscle=MuscleParams(braid_angle_deg=rng.uniform(20, 28), force_scale=rng.uniform(0.9, 1.1)),
+            pneumatic=PneumaticParams(sonic_conductance_m3_per_s_pa=rng.uniform(0.2e-8, 0.8e-8),
+                                      critical_ratio=rng.uniform(0.2, 0.5), pressure_lag_s=rng.uniform(0, 0.05)),
+            arm=ArmParams(m1_kg=rng.uniform(0.8, 1.2), m2_kg=rng.uniform(0.5, 0.7)))
+        assert np.all(np.isfinite(pack(p)))
