@@ -22,5 +22,8 @@ demo: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m baselines.bench
 
+soak: $(STAMP)
+	$(PY) -m baselines.soak
+
 clean:
 	rm -rf $(VENV) .pytest_cache

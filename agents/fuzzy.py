@@ -141,6 +141,8 @@ class MamdaniInference:
             raise ValueError(f"table must be a (5, 5) integer array with entries in -2..2, got {table!r}")
         if isinstance(n_grid, bool) or not isinstance(n_grid, (int, np.integer)) or n_grid < 2:
             raise ValueError(f"n_grid must be an integer >= 2, got {n_grid!r}")
+        if not isinstance(output, FivePartition):
+            raise ValueError(f"output must be a FivePartition, got {output!r}")
         self.table = table.copy()
         self.output = output
         self.grid = np.linspace(-output.range_, output.range_, int(n_grid))
@@ -220,7 +222,7 @@ class BinaryVoteInference:
 
 
 def _strengths_batch_last(strengths: np.ndarray) -> np.ndarray:
-    """Rule strengths (N, 5, 5) as (25, N), rule index = 5 row + column (a view for rule_strengths' output)."""
+    """Rule strengths (N, 5, 5) as (25, N), rule = 5 row + column; a view for rule_strengths' output."""
     strengths = np.asarray(strengths, dtype=np.float64)
     if strengths.ndim != 3 or strengths.shape[1:] != (5, 5):
         raise ValueError(f"strengths must have shape (N, 5, 5), got {strengths.shape}")

@@ -37,7 +37,7 @@ TABLE2_PRESSURE = np.array(
         [-2, -2, -2, -1, 0],  # e NB: NB NB NB NS Z
         [-2, -1, -1, 0, 1],  # e NS: NB NS NS Z PS
         [-1, -1, 0, 1, 1],  # e Z:  NS NS Z PS PS
-        [-1, 0, 1, 2, 2],  # e PS: NS Z PS PS PB
+        [-1, 0, 1, 1, 2],  # e PS: NS Z PS PS PB
         [0, 1, 2, 2, 2],  # e PB: Z PS PB PB PB
     ],
     dtype=np.int64,
@@ -45,7 +45,7 @@ TABLE2_PRESSURE = np.array(
 """Paper Table 2, [e set, e_dot set], output set of the pressure change, NB..PB = -2..2."""
 TABLE2_PRESSURE.flags.writeable = False
 
-_UNIT_PARTITION = FivePartition(1.0)  # inputs arrive divided by their ranges, the output by dp_max
+_UNIT_PARTITION = FivePartition(1.0)  # inputs arrive divided by their ranges; outputs are scaled by dp_max
 _VALVE_VOTE = BinaryVoteInference(TABLE1_VALVE_BITS)
 _PRESSURE_MAMDANI = MamdaniInference(TABLE2_PRESSURE, _UNIT_PARTITION)
 
@@ -86,7 +86,7 @@ def fuzzy_pressure_deltas(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot
     The caller applies paper eq. 8: pD += dp1, pC -= dp1, pA += dp2, pB -= dp2. Pressurising A raises
     theta2 but pressurising D lowers theta1 in our arm, so dp2 = +M(e2, e2_dot) and
     dp1 = -M(e1, e1_dot), with M the Mamdani output (min implication, max aggregation, centroid on
-    `MamdaniInference`'s default grid) over output sets spanning [-dp_max, dp_max]. Table 2 is odd
+    `MamdaniInference`'s default 61-point grid) over output sets spanning [-dp_max, dp_max]. Table 2 is odd
     (entry [i, j] = -entry [4-i, 4-j]) and the sets are mirror-symmetric, so -M(e1, e1_dot) =
     M(-e1, -e1_dot): the table applied to the error of the opposite sign (equal up to rounding).
 

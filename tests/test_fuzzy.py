@@ -47,8 +47,10 @@ def sk_memberships(x, r, centre=0.75, slope=10.0):
     """(N, 5) memberships built from skfuzzy's trimf / sigmf, composed as FivePartition documents."""
     x = np.asarray(x, dtype=np.float64)
 
+    def sig(v):
+        return fuzz.sigmf(v, centre * r, slope / r)
+
     def shoulder(v):  # v = how far x lies towards the shoulder's side, in the units of x
-        sig = lambda z: fuzz.sigmf(z, centre * r, slope / r)  # noqa: E731
         return (sig(np.clip(v, r / 2, r)) - sig(r / 2)) / (sig(r) - sig(r / 2))
 
     nb, pb = shoulder(-x), shoulder(x)
@@ -265,7 +267,8 @@ def test_mamdani_batch_matches_single_bitwise():
     rng = np.random.default_rng(RNG_SEED + 7)
     part = FivePartition(1.0)
     mamdani = MamdaniInference(TABLE2_PRESSURE, FivePartition(2.5e4))
-    strengths = rule_strengths(part.memberships(spread(rng, 1.0, 300)), part.memberships(rng.uniform(-2, 2, 300)))
+    mu_e, mu_e_dot = part.memberships(spread(rng, 1.0, 300)), part.memberships(rng.uniform(-2, 2, 300))
+    strengths = rule_strengths(mu_e, mu_e_dot)
     batch = mamdani(strengths)
     for n in range(300):
         assert mamdani(strengths[n:n + 1])[0] == batch[n]
@@ -286,6 +289,8 @@ def test_mamdani_rejects_invalid_arguments():
         MamdaniInference(TABLE2_PRESSURE, part, n_grid=1)
     with pytest.raises(ValueError, match="n_grid"):
         MamdaniInference(TABLE2_PRESSURE, part, n_grid=61.0)
+    with pytest.raises(ValueError, match="output"):
+        MamdaniInference(TABLE2_PRESSURE, 1.0)
     with pytest.raises(ValueError, match="strengths"):
         MamdaniInference(TABLE2_PRESSURE, part)(np.zeros((3, 25)))
 
@@ -438,7 +443,8 @@ def test_paper_functions_batch_match_single_rows():
     bits = fuzzy_valve_bits(e, e_dot, E_RANGE, EDOT_RANGE)
     for n in range(257):
         row = slice(n, n + 1)
-        np.testing.assert_array_equal(fuzzy_pressure_deltas(e[row], e_dot[row], E_RANGE, EDOT_RANGE, DP_MAX), dp[row])
+        single = fuzzy_pressure_deltas(e[row], e_dot[row], E_RANGE, EDOT_RANGE, DP_MAX)
+        np.testing.assert_array_equal(single, dp[row])
         np.testing.assert_array_equal(fuzzy_valve_bits(e[row], e_dot[row], E_RANGE, EDOT_RANGE), bits[row])
     assert fuzzy_pressure_deltas(e[:0], e_dot[:0], E_RANGE, EDOT_RANGE, DP_MAX).shape == (0, 2)
     assert fuzzy_valve_bits(e[:0], e_dot[:0], E_RANGE, EDOT_RANGE).shape == (0, 8)

@@ -175,3 +175,18 @@ def test_force_shape_against_festo_dmsp20_data(packed_default):
     assert np.all(np.diff(sd) < 0) and np.all(np.diff(so) < 0)
     assert np.corrcoef(sd, so)[0, 1] > 0.99
     assert np.max(np.abs(sd - so)) < 0.1
+
+
+def test_damping_is_c_hdot_in_the_working_range_and_vanishes_with_the_pressure_term(packed_default):
+    P = packed_default
+    p_atm, p_th, c = P[I_P_ATM], P[I_P_TH], 200.0  # default damping [N s/m]
+    h = 0.9 * P[I_H_REST]
+    dv = muscle.geometry(h, P)[1]
+    for gauge in (1.0, 2.0, 3.5):
+        p = p_atm + gauge * BAR_PA
+        for hdot in (-0.3, -0.05, 0.05, 0.3):  # m/s, up to ~9 rad/s on a 34 mm pulley
+            assert muscle.force(p, dv, hdot, P) == pytest.approx(muscle.force(p, dv, 0.0, P) + c * hdot, rel=1e-12)
+    # continuous at the threshold: whatever hdot, F -> 0 as p -> p_atm + p_th from above
+    for hdot in (-1.0, 0.0, 1.0):
+        for d in (1e2, 1e0, 1e-2):  # Pa above the threshold
+            assert 0.0 <= muscle.force(p_atm + p_th + d, dv, hdot, P) <= 2.0 * (1 + 1e-6) * d * -dv

@@ -75,8 +75,8 @@ def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, n
         terms[i, 3] = -toggles[i] / 8.0
         terms[i, 4] = -((1.0 if c1 else 0.0) + (1.0 if c2 else 0.0))
         r = 0.0
-        for k in range(terms.shape[1]):
-            r += weights[k] * terms[i, k]
+        for term in range(terms.shape[1]):  # not k: k indexes the desired path below
+            r += weights[term] * terms[i, term]
         reward[i] = r
         o = obs[i]
         for j in range(2):

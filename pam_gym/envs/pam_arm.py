@@ -105,10 +105,10 @@ class PamArmEnv(gym.Env):
     ## Arguments
     - ``control="valves"``: "valves" or "pressure".
     - ``task="paper_line"``: "paper_line", "reach", "circle" or "random_smooth" (``pam_gym.tasks``).
-    - ``task_kwargs=None``: dict for the task, e.g. ``{"hold_s": 0.5}``, ``{"split": "test"}``.
+    - ``task_kwargs={}``: dict for the task, e.g. ``{"hold_s": 0.5}``, ``{"split": "test"}``.
     - ``control_hz=100.0``: policy rate; 100 Hz matches the 5-10 ms switching time of small solenoid
       valves, so binary valves can pulse fast enough to track (slower rates give coarser pressure steps).
-    - ``reward_weights=None``: dict of weights for the reward terms above.
+    - ``reward_weights={}``: dict of weights for the reward terms above.
     - ``dp_max_pa=10000.0``: pressure change per step at action 1 (pressure mode).
     - ``co_contraction_bar=1.2``: initial gauge pressure of B and C (they stay there unless commanded).
     - ``pressure_lag_s=0.0``: time constant of the proportional pressure valves.

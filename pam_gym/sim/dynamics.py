@@ -99,7 +99,9 @@ def rhs(x, u, mode, P, dx):
             if u[2 * i] != 0.0:
                 m_in = u[2 * i] * mass_flow(P[I_P_SUPPLY], p, P)
                 m_net += m_in
-                air += m_in
+                # Air drawn from the supply; gas pushed back (a muscle compressed above supply) is
+                # vented by the relieving regulator, not credited.
+                air += m_in if m_in > 0.0 else 0.0
             if u[2 * i + 1] != 0.0:
                 m_net -= u[2 * i + 1] * mass_flow(p, P[I_P_ATM], P)
             dp = (rt * m_net - p * vdot) / v

@@ -1,0 +1,161 @@
+"""The paper's fuzzy controllers as agents: case 1 (binary valves, Table 1) and case 2 (pressure, Table 2).
+
+Both decode the tracking error e = theta_d - theta [rad] and its rate e_dot = omega_d - omega [rad/s]
+of each joint from the observation (``pam_gym.envs.observation.tracking_error``) and call the
+inference of ``agents.paper_rules``; they keep no state between calls.
+
+The paper does not give the membership functions' ranges (its figs. 6-9 are missing). They are named
+parameters here, each a scalar (the same for both joints, as the paper says: "the membership
+functions for the input variables remain the same") or a pair [joint 1, joint 2] (the paper does draw
+separate output sets for dp1 and dp2, figs. 8-9). The defaults below were found by a grid search on
+the paper line (see docs/reproducing_the_paper.md); ``python -m baselines.tune_fuzzy`` tunes them on
+training trajectories and writes ``agents/tuned/<agent>.yml``, which the ``*-tuned`` agents load.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from agents.base import Agent
+from agents.paper_rules import fuzzy_pressure_deltas, fuzzy_valve_bits
+from pam_gym.envs.observation import tracking_error
+
+TUNED_DIR = Path(__file__).resolve().parent / "tuned"
+
+#: Defaults of case 1, from a 30 x 40 log grid on paper_line (valves, 100 Hz): the error sets are so
+#: narrow that e acts almost by its sign, and the rate sets decide when Table 1 brakes.
+VALVE_DEFAULTS = {"e_range": 3e-4, "edot_range": 1.0}
+#: Defaults of case 2, from a 25 x 25 log grid on paper_line (pressure, dp_max = the env's 1e4 Pa).
+PRESSURE_DEFAULTS = {"e_range": 0.02, "edot_range": 0.12, "dp_max": 1e4}
+ENV_DP_MAX_PA = 1e4  # PamArmEnv's default dp_max_pa
+
+
+def per_joint(value: Any, name: str) -> np.ndarray:
+    """A positive scalar or a pair [joint 1, joint 2] as a float64 array (2,); ValueError otherwise."""
+    try:
+        arr = np.broadcast_to(np.asarray(value, dtype=np.float64), (2,)).copy()
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or a pair [joint 1, joint 2], got {value!r}") from None
+    if not (np.isfinite(arr).all() and (arr > 0).all()):
+        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+    return arr
+
+
+def _as_param(arr: np.ndarray) -> float | list[float]:
+    """A per-joint array back as a scalar when both joints agree (for metrics and YAML)."""
+    return float(arr[0]) if arr[0] == arr[1] else [float(arr[0]), float(arr[1])]
+
+
+class FuzzyValveAgent(Agent):
+    """Paper case 1: Table 1 per joint, joint 2 -> muscle A's valves, joint 1 -> muscle D's; B, C closed.
+
+    Interpretation as in ``agents.paper_rules.fuzzy_valve_bits`` (DESIGN 5): the weighted vote of the
+    25 rules decides each bit. Actions are int8 (N, 8) in env order.
+
+    Args:
+        e_range: r of the error sets [rad] (NB / PB are full beyond -r / r); scalar or per joint.
+            Default 3e-4 rad (0.017 deg).
+        edot_range: r of the error-rate sets [rad/s]; scalar or per joint. Default 1.0 rad/s.
+        and_op: rule AND, "min" (default) or "product".
+    """
+
+    def __init__(self, observation_space: spaces.Space, action_space: spaces.Space,
+                 e_range: Any = VALVE_DEFAULTS["e_range"], edot_range: Any = VALVE_DEFAULTS["edot_range"],
+                 and_op: str = "min") -> None:
+        super().__init__(observation_space, action_space)
+        if self.control != "valves":
+            raise ValueError("fuzzy-valve needs control='valves' (MultiBinary(8)); use fuzzy-pressure")
+        if and_op not in ("min", "product"):
+            raise ValueError(f"and_op must be 'min' or 'product', got {and_op!r}")
+        self.e_range = per_joint(e_range, "e_range")
+        self.edot_range = per_joint(edot_range, "edot_range")
+        self.and_op = and_op
+        self._inv = 1.0 / np.concatenate((self.e_range, self.edot_range))
+
+    @property
+    def params(self) -> dict:
+        return {"e_range": _as_param(self.e_range), "edot_range": _as_param(self.edot_range),
+                "and_op": self.and_op}
+
+    def _act_batch(self, obs: np.ndarray) -> np.ndarray:
+        e, e_dot = tracking_error(obs)
+        # Dividing by the per-joint ranges here and passing ranges of 1 is fuzzy_valve_bits' own scaling.
+        bits = fuzzy_valve_bits(e * self._inv[:2], e_dot * self._inv[2:], 1.0, 1.0, self.and_op)
+        return bits.astype(np.int8)
+
+
+class FuzzyPressureAgent(Agent):
+    """Paper case 2: Table 2 by Mamdani inference per joint, as normalised (dp1, dp2) float32 actions.
+
+    ``fuzzy_pressure_deltas`` gives dp [Pa] (dp1 = -M(e1, e1_dot) because pressurising D lowers
+    theta1, dp2 = +M(e2, e2_dot)); the action is dp / env_dp_max_pa clipped to [-1, 1].
+
+    Args:
+        e_range: r of the error sets [rad]; scalar or per joint. Default 0.02 rad (1.1 deg).
+        edot_range: r of the error-rate sets [rad/s]; scalar or per joint. Default 0.12 rad/s.
+        dp_max: r of the output sets [Pa per control step]; scalar or per joint. Default 1e4 Pa.
+        env_dp_max_pa: the env's ``dp_max_pa`` (pressure change at action 1) [Pa]. Default 1e4.
+        and_op: rule AND, "min" (default) or "product".
+    """
+
+    def __init__(self, observation_space: spaces.Space, action_space: spaces.Space,
+                 e_range: Any = PRESSURE_DEFAULTS["e_range"], edot_range: Any = PRESSURE_DEFAULTS["edot_range"],
+                 dp_max: Any = PRESSURE_DEFAULTS["dp_max"], env_dp_max_pa: float = ENV_DP_MAX_PA,
+                 and_op: str = "min") -> None:
+        super().__init__(observation_space, action_space)
+        if self.control != "pressure":
+            raise ValueError("fuzzy-pressure needs control='pressure' (Box(2,)); use fuzzy-valve")
+        if and_op not in ("min", "product"):
+            raise ValueError(f"and_op must be 'min' or 'product', got {and_op!r}")
+        self.e_range = per_joint(e_range, "e_range")
+        self.edot_range = per_joint(edot_range, "edot_range")
+        self.dp_max = per_joint(dp_max, "dp_max")
+        self.env_dp_max_pa = float(per_joint(env_dp_max_pa, "env_dp_max_pa")[0])
+        self.and_op = and_op
+        self._inv = 1.0 / np.concatenate((self.e_range, self.edot_range))
+        self._out_scale = self.dp_max / self.env_dp_max_pa  # Pa of a unit output -> action units
+
+    @property
+    def params(self) -> dict:
+        return {"e_range": _as_param(self.e_range), "edot_range": _as_param(self.edot_range),
+                "dp_max": _as_param(self.dp_max), "env_dp_max_pa": self.env_dp_max_pa,
+                "and_op": self.and_op}
+
+    def _act_batch(self, obs: np.ndarray) -> np.ndarray:
+        e, e_dot = tracking_error(obs)
+        dp = fuzzy_pressure_deltas(e * self._inv[:2], e_dot * self._inv[2:], 1.0, 1.0, 1.0, self.and_op)
+        dp *= self._out_scale
+        return np.clip(dp, -1.0, 1.0, out=dp).astype(np.float32)
+
+
+def tuned_path(name: str) -> Path:
+    """agents/tuned/<name>.yml."""
+    return TUNED_DIR / f"{name}.yml"
+
+
+def load_tuned(name: str) -> dict:
+    """The ``params`` mapping of agents/tuned/<name>.yml (written by ``python -m baselines.tune_fuzzy``)."""
+    path = tuned_path(name)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} not found; create it with `python -m baselines.tune_fuzzy "
+                                f"--control {'valves' if 'valve' in name else 'pressure'}`")
+    try:
+        import yaml
+    except ImportError as exc:  # pragma: no cover - pyyaml is in the dev and sb3 extras
+        raise ImportError("the tuned agents read YAML: pip install pyyaml") from exc
+    data = yaml.safe_load(path.read_text())
+    if not isinstance(data, dict) or not isinstance(data.get("params"), dict):
+        raise ValueError(f"{path}: expected a mapping with a 'params' mapping, got {data!r}")
+    return dict(data["params"])
+
+
+def make_tuned(cls: type[Agent], name: str):
+    """Factory for agent ``name``: ``cls`` with the parameters of agents/tuned/<name>.yml, overridable."""
+    def factory(observation_space, action_space, **params):
+        return cls(observation_space, action_space, **{**load_tuned(name), **params})
+    factory.__doc__ = f"{cls.__name__} with the parameters of agents/tuned/{name}.yml (keyword overrides win)."
+    return factory

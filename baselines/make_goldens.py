@@ -1,0 +1,319 @@
+"""Golden trajectories: SHA-256 digests of fixed episodes of every variant, the regression record of the env.
+
+    python -m baselines.make_goldens [--out tests/goldens/goldens.json] [--check]
+
+For every registered variant (``pam_gym.VARIANTS``) x both controls ("valves", "pressure") x two option
+sets (``OPTION_SETS``: "defaults", and "realism" with domain randomisation, sensor noise and
+quantisation, valve dead time and action latency switched on), the env made by ``gym.make`` is reset
+with ``ENV_SEED`` and driven by a fixed action sequence drawn from ``np.random.default_rng(ACTION_SEED)``
+(not from ``action_space.sample``, whose stream belongs to Gymnasium). The sequence covers one full
+episode plus ``EXTRA_STEPS`` steps, so the truncation and the following ``reset()`` without a seed (which
+continues the env's RNG) are inside the record. Every record (a reset or a step) is serialised
+deterministically (:func:`record_parts`): the observation with dtype and shape, the reward as
+little-endian float64, terminated, truncated, and every info entry (arrays by dtype, shape and
+``tobytes()``, floats by ``struct.pack('<d')``, ints, bools, nested dicts sorted by key). The file keeps,
+per case, a 16-hex digest of each record, a 6-hex digest of each component of each record (so a
+failing test can say whether the observation, the reward or which info key diverged first), the
+digest of the action sequence, one overall SHA-256 of the case, and the numpy / numba / gymnasium /
+Python versions and ``platform.machine()`` that produced them.
+
+``tests/test_goldens.py`` recomputes every case and fails on the first record that differs.
+``--check`` does the same from the command line and prints every diverging case.
+
+When regenerating is legitimate
+-------------------------------
+The goldens pin the env's behaviour bit for bit on one machine and one set of library versions. Only
+regenerate them for a *deliberate* change of the physics or of the env's observable behaviour
+(observations, rewards, infos, seeding, action handling). Such a change must also bump the env version
+(``PamArm-v0`` -> ``PamArm-v1`` in ``pam_gym.VARIANTS``) and add an entry to the Version History of
+``PamArmEnv``'s docstring, so that results obtained with the old version stay attributable. A
+refactoring, an optimisation or a dependency update that changes the digests is a regression to
+understand first, not a reason to regenerate. Bit-identity across numba/numpy versions or CPUs is not
+guaranteed (README "Determinism"): if the test fails only after such an update, compare the
+trajectories numerically before regenerating, and say so in the commit message.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import platform
+import struct
+import sys
+from pathlib import Path
+from typing import Any, Iterable
+
+import gymnasium as gym
+import numba
+import numpy as np
+
+import pam_gym
+
+#: Default location of the golden file (relative to the repository root).
+GOLDEN_PATH = Path(__file__).resolve().parent.parent / "tests" / "goldens" / "goldens.json"
+FORMAT = 1
+CONTROLS = ("valves", "pressure")
+#: The option sets of every case. "realism" switches every source of randomness and delay on.
+OPTION_SETS: dict[str, dict[str, Any]] = {
+    "defaults": {},
+    "realism": dict(randomize="default", angle_noise_rad=1e-3, rate_noise_rad_s=1e-2,
+                    pressure_noise_pa=200.0, angle_resolution_rad=1e-4, pressure_resolution_pa=50.0,
+                    valve_dead_time_s=0.004, action_latency_steps=1),
+}
+ENV_SEED = 20240611
+ACTION_SEED = 7
+#: Steps beyond the first episode: the truncation, the unseeded reset and a few steps of episode 2.
+EXTRA_STEPS = 5
+STEP_HEX = 16  # hex digits kept of each record's digest
+PART_HEX = 6  # hex digits kept of each component's digest (enough to tell which component diverged)
+
+
+# ---- deterministic serialisation -------------------------------------------------------------------
+def encode(value: Any) -> bytes:
+    """Bytes of one value, tagged with its type: arrays with dtype and shape, floats as '<d'."""
+    if isinstance(value, np.ndarray):
+        arr = np.ascontiguousarray(value)
+        return b"A" + arr.dtype.str.encode() + repr(arr.shape).encode() + b":" + arr.tobytes()
+    if isinstance(value, (bool, np.bool_)):
+        return b"T" if value else b"F"
+    if isinstance(value, (int, np.integer)):
+        return b"I" + struct.pack("<q", int(value))
+    if isinstance(value, (float, np.floating)):
+        return b"D" + struct.pack("<d", float(value))
+    if isinstance(value, str):
+        return b"S" + value.encode()
+    if value is None:
+        return b"N"
+    raise TypeError(f"no deterministic encoding for {type(value)!r}: {value!r}")
+
+
+def _flatten(prefix: str, info: dict, out: dict) -> None:
+    for key in sorted(info, key=str):
+        name = f"{prefix}.{key}"
+        if isinstance(info[key], dict):
+            out[name] = b"dict"  # so that an emptied dict still shows
+            _flatten(name, info[key], out)
+        else:
+            out[name] = encode(info[key])
+
+
+def record_parts(kind: str, obs, reward, terminated, truncated, info: dict) -> dict[str, bytes]:
+    """The serialised components of one record, in a fixed order.
+
+    kind: "reset" (reward, terminated, truncated are None) or "step". Info keys become "info.<key>",
+    nested dicts "info.<key>.<subkey>", sorted by key.
+    """
+    parts = {
+        "kind": kind.encode(),
+        "obs": encode(np.asarray(obs)),
+        "reward": b"N" if reward is None else b"D" + struct.pack("<d", float(reward)),
+        "terminated": encode(terminated),
+        "truncated": encode(truncated),
+    }
+    _flatten("info", info, parts)
+    return parts
+
+
+def record_digest(parts: dict[str, bytes]) -> str:
+    """Full SHA-256 (hex) of a record: every component's name, length and bytes in order."""
+    h = hashlib.sha256()
+    for name, data in parts.items():
+        h.update(name.encode() + b"\0" + struct.pack("<Q", len(data)) + data)
+    return h.hexdigest()
+
+
+def part_digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()[:PART_HEX]
+
+
+# ---- cases -----------------------------------------------------------------------------------------
+def case_key(variant: str, control: str, options: str) -> str:
+    return f"{variant}/{control}/{options}"
+
+
+def all_cases() -> list[tuple[str, str, str]]:
+    """(variant, control, option-set name) of every case, in a fixed order."""
+    return [(v, c, o) for v in sorted(pam_gym.VARIANTS) for c in CONTROLS for o in OPTION_SETS]
+
+
+def action_sequence(control: str, n: int, seed: int = ACTION_SEED) -> list[np.ndarray]:
+    """n actions from a generator of their own. Pressure actions reach beyond [-1, 1] (clipped)."""
+    rng = np.random.default_rng(seed)
+    if control == "valves":
+        return list(rng.integers(0, 2, size=(n, 8)).astype(np.int8))
+    return list(rng.uniform(-1.2, 1.2, size=(n, 2)).astype(np.float32))
+
+
+def actions_digest(actions: Iterable[np.ndarray]) -> str:
+    h = hashlib.sha256()
+    for a in actions:
+        h.update(encode(a))
+    return h.hexdigest()[:STEP_HEX]
+
+
+def run_case(variant: str, control: str, options: str) -> dict:
+    """Run one case: its record kinds, digests, component digests and overall digest.
+
+    Also returns the raw component bytes of every record ("raw"), which the test uses to name what
+    diverged; they are not written to the golden file.
+    """
+    n_steps = pam_gym.VARIANTS[variant][1] + EXTRA_STEPS
+    actions = action_sequence(control, n_steps)
+    env = gym.make(variant, control=control, **OPTION_SETS[options])
+    records = []
+    try:
+        obs, info = env.reset(seed=ENV_SEED)
+        records.append(record_parts("reset", obs, None, None, None, info))
+        for a in actions:
+            obs, reward, terminated, truncated, info = env.step(a)
+            records.append(record_parts("step", obs, reward, terminated, truncated, info))
+            if terminated or truncated:
+                obs, info = env.reset()  # no seed: the env's RNG continues
+                records.append(record_parts("reset", obs, None, None, None, info))
+    finally:
+        env.close()
+    components = list(records[0])
+    overall = hashlib.sha256()
+    steps, parts = [], []
+    for k, rec in enumerate(records):
+        if list(rec) != components:
+            raise RuntimeError(f"{case_key(variant, control, options)}: record {k} has components "
+                               f"{list(rec)}, the first record {components}")
+        full = record_digest(rec)
+        overall.update(full.encode())
+        steps.append(full[:STEP_HEX])
+        parts.append("".join(part_digest(data) for data in rec.values()))
+    return {
+        "variant": variant, "control": control, "options": options,
+        "option_kwargs": OPTION_SETS[options], "env_seed": ENV_SEED, "action_seed": ACTION_SEED,
+        "n_actions": n_steps, "actions_digest": actions_digest(actions),
+        "kinds": "".join("R" if rec["kind"] == b"reset" else "S" for rec in records),
+        "components": components, "digest": overall.hexdigest(), "steps": steps, "parts": parts,
+        "raw": records,
+    }
+
+
+def versions() -> dict[str, str]:
+    """Versions of everything that may change the bits of a trajectory."""
+    return {"numpy": np.__version__, "numba": numba.__version__, "gymnasium": gym.__version__,
+            "python": platform.python_version(), "machine": platform.machine(),
+            "pam_gym": pam_gym.__version__}
+
+
+def make_goldens() -> dict:
+    cases = {}
+    for variant, control, options in all_cases():
+        case = run_case(variant, control, options)
+        case.pop("raw")
+        cases[case_key(variant, control, options)] = case
+    return {"format": FORMAT, "generated_by": "python -m baselines.make_goldens", "versions": versions(),
+            "extra_steps": EXTRA_STEPS, "cases": cases}
+
+
+def write_atomically(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def load_goldens(path: Path = GOLDEN_PATH) -> dict:
+    return json.loads(Path(path).read_text())
+
+
+# ---- comparison (shared with tests/test_goldens.py) ------------------------------------------------
+def version_note(stored: dict) -> str:
+    """Empty if the running versions equal the stored ones, else a sentence naming the differences."""
+    now = versions()
+    diff = [f"{k} {stored.get(k)} -> {now[k]}" for k in now if stored.get(k) != now[k]]
+    if not diff:
+        return ""
+    return ("The goldens were made with other versions (" + ", ".join(diff) + "); bit-identity across "
+            "numba/numpy versions or CPUs is not guaranteed (see README 'Determinism'), so this may be "
+            "a version effect rather than an env change.")
+
+
+def _describe_record(kinds: str, k: int) -> str:
+    episode = kinds[: k + 1].count("R")
+    start = kinds.rfind("R", 0, k + 1)
+    if kinds[k] == "R":
+        return f"record {k} = the reset of episode {episode}" + (" (seeded)" if episode == 1 else " (unseeded)")
+    return f"record {k} = step {k - start} of episode {episode}"
+
+
+def compare_case(stored: dict, now: dict) -> str | None:
+    """None if ``now`` (from :func:`run_case`) reproduces ``stored``, else a message naming the case, the
+    first diverging record and the components that diverged there."""
+    name = (f"variant={now['variant']} control={now['control']} options={now['options']} "
+            f"{now['option_kwargs']}")
+    if stored["actions_digest"] != now["actions_digest"]:
+        return (f"{name}: the action sequence itself differs (np.random.default_rng({ACTION_SEED}) drew "
+                f"other actions), so numpy's generator changed; every record would differ")
+    if stored["components"] != now["components"]:
+        added = sorted(set(now["components"]) - set(stored["components"]))
+        removed = sorted(set(stored["components"]) - set(now["components"]))
+        return (f"{name}: the record components changed at record 0: added {added}, removed {removed} "
+                f"(info keys are part of the golden)")
+    if stored["digest"] == now["digest"] and stored["steps"] == now["steps"]:
+        return None
+    n = min(len(stored["steps"]), len(now["steps"]))
+    first = next((k for k in range(n) if stored["steps"][k] != now["steps"][k]), n)
+    if first == n:
+        return (f"{name}: {len(now['steps'])} records now, {len(stored['steps'])} stored (kinds "
+                f"{now['kinds']!r} vs {stored['kinds']!r}); the first {n} agree")
+    width = PART_HEX
+    old = [stored["parts"][first][i * width:(i + 1) * width] for i in range(len(stored["components"]))]
+    raw = now["raw"][first]
+    diverged = [c for c, o in zip(now["components"], old) if part_digest(raw[c]) != o]
+    where = _describe_record(now["kinds"], first)
+    extra = ""
+    if "obs" in diverged:
+        extra = f"; obs now {np.frombuffer(raw['obs'].split(b':', 1)[1], dtype=np.float32)!r}"
+    return (f"{name}: first divergence at {where} (0-based record index; env seed {ENV_SEED}, "
+            f"actions from default_rng({ACTION_SEED})): {', '.join(diverged) or 'digest only'} differ "
+            f"(stored {stored['steps'][first]}, now {now['steps'][first]}){extra}")
+
+
+def check(path: Path = GOLDEN_PATH) -> list[str]:
+    """Messages of every case that no longer reproduces its golden (empty if all do)."""
+    data = load_goldens(path)
+    problems = []
+    keys = [case_key(*c) for c in all_cases()]
+    for key in sorted(set(data["cases"]) - set(keys)):
+        problems.append(f"{key}: golden of a case that no longer exists (regenerate)")
+    for variant, control, options in all_cases():
+        key = case_key(variant, control, options)
+        if key not in data["cases"]:
+            problems.append(f"{key}: no golden (regenerate)")
+            continue
+        msg = compare_case(data["cases"][key], run_case(variant, control, options))
+        if msg:
+            problems.append(msg)
+    note = version_note(data["versions"])
+    if problems and note:
+        problems.append(note)
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", type=Path, default=GOLDEN_PATH, help="golden file (default %(default)s)")
+    parser.add_argument("--check", action="store_true", help="compare against the file instead of writing")
+    args = parser.parse_args(argv)
+    if args.check:
+        problems = check(args.out)
+        for p in problems:
+            print(p)
+        print("goldens reproduce" if not problems else f"{len(problems)} problem(s)")
+        return 1 if problems else 0
+    data = make_goldens()
+    write_atomically(args.out, json.dumps(data, indent=1, sort_keys=False) + "\n")
+    n = sum(len(c["steps"]) for c in data["cases"].values())
+    print(f"wrote {len(data['cases'])} cases, {n} records, to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

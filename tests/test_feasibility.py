@@ -1,0 +1,161 @@
+"""Feasibility of the paper's task with the default parameters (DESIGN 3.3 last bullet, issue 2 item 3).
+
+Over the paper's line (eq. 11 + IK eq. 12) a static equilibrium exists with pB = pC held constant (the
+paper's valve case keeps B and C constant) and pA, pD from statics.holding_pressures, every pressure inside
+[0.3, 3.5] bar gauge with >= 0.3 bar margin on both sides; and the muscles stay between rest length and
+30 % contraction over the whole joint box.
+
+The table of equilibrium pressures:
+    .venv/bin/python -c "import sys; sys.path.insert(0, 'tests'); import test_feasibility as f; f.print_table()"
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from pam_gym.sim import PamArmParams, dynamics, muscle, pack, statics
+from pam_gym.sim.dynamics import N_INPUT, N_STATE, X_P
+from pam_gym.sim.params import (BAR_PA, I_B1, I_B2, I_C_MUSCLE, I_F_SCALE, I_H_REST, I_L1, I_LC2, I_M2, I_P_ATM,
+                                I_P_TH, I_R1, I_R2, I_TH_MAX1, I_TH_MAX2, I_TH_MIN1, I_TH_MIN2)
+from pam_gym.tasks import make_task
+
+P_MIN_BAR, P_MAX_BAR, MARGIN_BAR = 0.3, 3.5, 0.3  # paper Table 3 working range; required margin
+P_MID_BAR = 1.2  # pB = pC [bar gauge]: a constant mid co-contraction
+
+
+def paper_line(n=101):
+    """Times (n,) [s], q (n, 2) [rad], qd (n, 2) [rad/s] and qdd (n, 2) [rad/s^2] of the paper's line."""
+    traj = make_task("paper_line").sample(np.random.default_rng(0))
+    t = np.linspace(0.0, 1.0, n)
+    q, qd = traj.joint(t)
+    h = 1e-5  # qdd by differences of qd: central inside, second-order one-sided at the ends
+    tc = np.clip(t, 2 * h, 1.0 - 2 * h)
+    qdd = (traj.joint(tc + h)[1] - traj.joint(tc - h)[1]) / (2 * h)
+    for k, s in ((0, 1.0), (-1, -1.0)):
+        t0 = t[k]
+        f = [traj.joint(np.array([t0 + s * j * h]))[1][0] for j in range(3)]
+        qdd[k] = s * (-3 * f[0] + 4 * f[1] - f[2]) / (2 * h)
+    return t, q, qd, qdd
+
+
+def _dynamic_pressures(P, q, qd, qdd, p_b, p_c):
+    """pA, pD [Pa abs] that make rhs produce qdd at (q, qd) with pB, pC given (inverse dynamics, eqs. 3-5)."""
+    th1, th2 = q
+    w1, w2 = qd
+    m11, m12, m22 = dynamics.mass_matrix(math.cos(th2), P)
+    hh = P[I_M2] * P[I_L1] * P[I_LC2] * math.sin(th2)
+    g1, g2 = dynamics.gravity_torques(math.cos(th1), math.cos(th1 + th2), P)
+    # generalised muscle torques needed: M qdd - (Coriolis) + G + joint damping (- spring on joint 1)
+    tau1 = m11 * qdd[0] + m12 * qdd[1] - hh * (2 * w1 * w2 + w2 * w2) + g1 + P[I_B1] * w1 - dynamics.spring_torque(th1, P)
+    tau2 = m12 * qdd[0] + m22 * qdd[1] + hh * w1 * w1 + g2 + P[I_B2] * w2
+
+    def force(i, p):
+        h = muscle.length(i, th1, th2, P)
+        hdot = muscle.length_rate_per_joint_rate(i, P) * (w2 if i < 2 else w1)
+        return muscle.force(p, muscle.geometry(h, P)[1], hdot, P)
+
+    def pressure_for(i, f):  # invert F = s (p - p_atm - p_th)(-dV/dh) + c hdot (damping within its bound)
+        h = muscle.length(i, th1, th2, P)
+        hdot = muscle.length_rate_per_joint_rate(i, P) * (w2 if i < 2 else w1)
+        return P[I_P_ATM] + P[I_P_TH] + (f - P[I_C_MUSCLE] * hdot) / (-muscle.geometry(h, P)[1] * P[I_F_SCALE])
+
+    # tau2 = r2 (F_A - F_B), tau1 = r1 (F_C - F_D) (muscle.py: A, C shorten as their angle grows)
+    return (pressure_for(0, force(1, p_b) + tau2 / P[I_R2]), pressure_for(3, force(2, p_c) - tau1 / P[I_R1]))
+
+
+def equilibrium_table(n=11, p_mid_bar=P_MID_BAR, params=None):
+    """Rows (t [s], theta1, theta2 [deg], pA, pB, pC, pD static [bar gauge], pA, pD dynamic [bar gauge]) along
+    the paper's line with pB = pC = p_mid_bar. "Static" holds the pose at rest (statics.holding_pressures);
+    "dynamic" also supplies the line's inertia, Coriolis and damping forces (inverse dynamics)."""
+    P = pack(params or PamArmParams())
+    p_atm, p_mid = P[I_P_ATM], P[I_P_ATM] + p_mid_bar * BAR_PA
+    t, q, qd, qdd = paper_line(n)
+    rows = []
+    for k in range(n):
+        static = (statics.holding_pressures(P, q[k], p_mid, p_mid) - p_atm) / BAR_PA
+        dyn = (np.array(_dynamic_pressures(P, q[k], qd[k], qdd[k], p_mid, p_mid)) - p_atm) / BAR_PA
+        rows.append((t[k], *np.degrees(q[k]), *static, *dyn))
+    return np.array(rows)
+
+
+def print_table(n=11, p_mid_bar=P_MID_BAR):
+    print(f"paper line, pB = pC = {p_mid_bar} bar gauge; pressures in bar gauge")
+    print("   t [s]  th1 [deg]  th2 [deg]     pA     pB     pC     pD |  pA dyn  pD dyn")
+    for r in equilibrium_table(n, p_mid_bar):
+        print(f"{r[0]:8.2f} {r[1]:10.2f} {r[2]:10.2f} {r[3]:6.3f} {r[4]:6.3f} {r[5]:6.3f} {r[6]:6.3f} | {r[7]:7.3f} {r[8]:7.3f}")
+
+
+def cocontraction_range(params=None, step_bar=0.05):
+    """[lo, hi] [bar gauge] of the constant pB = pC for which every static pressure along the line keeps the
+    margin (scanned at step_bar)."""
+    ok = []
+    for pm in np.arange(P_MIN_BAR, P_MAX_BAR + 1e-9, step_bar):
+        try:
+            g = equilibrium_table(51, pm, params)[:, 3:7]
+        except ValueError:  # some muscle would have to push
+            continue
+        if g.min() >= P_MIN_BAR + MARGIN_BAR and g.max() <= P_MAX_BAR - MARGIN_BAR:
+            ok.append(pm)
+    return (min(ok), max(ok)) if ok else None
+
+
+def test_static_equilibrium_along_the_paper_line_with_margins():
+    table = equilibrium_table(101)
+    p = table[:, 3:7]
+    assert np.all(p[:, 1:3] == pytest.approx(P_MID_BAR, abs=1e-12))  # B and C held constant
+    assert p.min() >= P_MIN_BAR + MARGIN_BAR, p.min()
+    assert p.max() <= P_MAX_BAR - MARGIN_BAR, p.max()
+    # the line starts at (0, 90) deg and ends near (6.6, 117.3) deg (paper eq. 12)
+    assert table[0, 1:3] == pytest.approx([0.0, 90.0], abs=1e-9)
+    assert table[-1, 1:3] == pytest.approx([6.6, 117.3], abs=0.05)
+
+
+def test_holding_pressures_are_an_equilibrium_of_the_dynamics():
+    """The statics agree with the simulator's right-hand side: at rest at those pressures, no acceleration."""
+    P = pack(PamArmParams())
+    p_mid = P[I_P_ATM] + P_MID_BAR * BAR_PA
+    _, q, _, _ = paper_line(21)
+    dx = np.empty(N_STATE)
+    for qk in q:
+        x = np.zeros(N_STATE)
+        x[:2] = qk
+        x[X_P:X_P + 4] = statics.holding_pressures(P, qk, p_mid, p_mid)
+        dynamics.rhs(x, np.zeros(N_INPUT), dynamics.MODE_VALVES, P, dx)
+        assert np.all(np.abs(dx[2:4]) < 1e-9), dx[2:4]
+
+
+def test_pressures_that_drive_the_line_also_keep_margins():
+    """With the line's accelerations (inverse dynamics, checked against rhs) the pressures stay inside too."""
+    P = pack(PamArmParams())
+    p_mid = P[I_P_ATM] + P_MID_BAR * BAR_PA
+    t, q, qd, qdd = paper_line(51)
+    dx = np.empty(N_STATE)
+    for k in range(len(t)):
+        p_a, p_d = _dynamic_pressures(P, q[k], qd[k], qdd[k], p_mid, p_mid)
+        x = np.r_[q[k], qd[k], p_a, p_mid, p_mid, p_d, 0.0]
+        dynamics.rhs(x, np.zeros(N_INPUT), dynamics.MODE_VALVES, P, dx)
+        np.testing.assert_allclose(dx[2:4], qdd[k], atol=1e-6)
+    g = equilibrium_table(51)[:, 7:9]
+    assert g.min() >= P_MIN_BAR + MARGIN_BAR and g.max() <= P_MAX_BAR - MARGIN_BAR, (g.min(), g.max())
+
+
+def test_margins_hold_for_a_range_of_cocontraction_pressures():
+    for pm in np.arange(0.7, 1.55, 0.1):  # constant pB = pC from 0.7 to 1.5 bar gauge
+        g = equilibrium_table(51, pm)[:, 3:7]
+        assert g.min() >= P_MIN_BAR + MARGIN_BAR and g.max() <= P_MAX_BAR - MARGIN_BAR, (pm, g.min(), g.max())
+
+
+def test_muscle_lengths_stay_between_rest_and_max_contraction_over_the_joint_box():
+    P = pack(PamArmParams())
+    h_rest = P[I_H_REST]
+    th1 = np.linspace(P[I_TH_MIN1], P[I_TH_MAX1], 97)
+    th2 = np.linspace(P[I_TH_MIN2], P[I_TH_MAX2], 101)
+    h = np.array([[[muscle.length(i, a, b, P) for i in range(4)] for b in th2] for a in th1])
+    assert h.max() <= h_rest  # never stretched past rest length h_max
+    assert h.min() >= (1.0 - 0.30) * h_rest  # never contracted past 30 %
+    # and every muscle can pull everywhere in the box: dV/dh < 0 (inside its zero-force contraction)
+    assert all(muscle.geometry(x, P)[1] < 0 for x in (h.min(), h.max()))
+    for i in range(4):  # each muscle spans its full range across its joint: rest - slack down to ~25 %
+        assert h[..., i].max() == pytest.approx(h.max(), abs=1e-12)
+        assert h[..., i].min() == pytest.approx(h.min(), abs=1e-3)

@@ -1,0 +1,170 @@
+"""The Stable-Baselines3 VecEnv over the native batched env (baselines.sb3_vec_env, issue 6).
+
+- reset/step/close contract: shapes and dtypes, dones at episode ends with
+  ``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]``, the next episode's first
+  observation returned in the same step;
+- ``seed()`` makes the next reset deterministic;
+- it equals SB3's DummyVecEnv over ``gym.make`` envs seeded the same way, step for step;
+- it runs under VecNormalize(VecMonitor(...)) and a tiny PPO run learns on it.
+
+(stable_baselines3.common.env_checker checks single envs only, so it is not used here.)
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from stable_baselines3 import PPO  # noqa: E402
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecMonitor, VecNormalize  # noqa: E402
+
+import pam_gym  # noqa: E402,F401
+from baselines.sb3_vec_env import PamArmSB3VecEnv  # noqa: E402
+
+CONTROLS = ("valves", "pressure")
+REALISM = dict(randomize="default", angle_noise_rad=1e-3, pressure_noise_pa=100.0,
+               valve_dead_time_s=0.004, action_latency_steps=1)
+
+
+def _actions(space: gym.Space, n: int, steps: int, seed: int = 0) -> np.ndarray:
+    """(steps, n, act_dim) actions sampled from a single action space."""
+    space.seed(seed)
+    return np.array([[space.sample() for _ in range(n)] for _ in range(steps)])
+
+
+@pytest.mark.parametrize("control", CONTROLS)
+def test_reset_step_close_contract(control):
+    n = 4
+    env = PamArmSB3VecEnv(n, control=control)
+    single = gym.make("PamArm-v0", control=control)
+    assert isinstance(env, VecEnv)
+    assert env.num_envs == n
+    assert env.observation_space == single.observation_space
+    assert env.action_space == single.action_space
+    assert env.get_attr("max_episode_steps") == [100] * n
+    assert env.get_attr("render_mode", indices=[1, 2]) == [None, None]
+    assert env.env_is_wrapped(gym.Wrapper) == [False] * n
+    obs_dim = env.observation_space.shape[0]
+
+    assert env.seed(0) == [0, 1, 2, 3]
+    obs0 = env.reset()
+    assert isinstance(obs0, np.ndarray) and obs0.dtype == np.float32 and obs0.shape == (n, obs_dim)
+    actions = _actions(env.action_space, n, 205)
+    for k, a in enumerate(actions):
+        obs, rewards, dones, infos = env.step(a)
+        assert obs.dtype == np.float32 and obs.shape == (n, obs_dim)
+        assert env.observation_space.contains(obs[0])
+        assert rewards.dtype == np.float32 and rewards.shape == (n,) and np.all(np.isfinite(rewards))
+        assert dones.dtype == np.bool_ and dones.shape == (n,)
+        assert isinstance(infos, (list, tuple)) and len(infos) == n
+        assert all(isinstance(info, dict) for info in infos)
+        if (k + 1) % 100 == 0:  # PamArm-v0: 100-step episodes, truncated
+            assert dones.all()
+            for i, info in enumerate(infos):
+                assert info["TimeLimit.truncated"] is True
+                term_obs = info["terminal_observation"]
+                assert term_obs.dtype == np.float32 and term_obs.shape == (obs_dim,)
+                assert not np.array_equal(term_obs, obs[i])
+            # The new episode starts in the same step: its first observation (the deterministic task
+            # without noise starts every episode alike).
+            assert np.array_equal(obs, obs0)
+        else:
+            assert not dones.any()
+            assert not any("terminal_observation" in info for info in infos)
+    # step_async / step_wait directly
+    env.step_async(actions[0])
+    obs, rewards, dones, infos = env.step_wait()
+    assert obs.shape == (n, obs_dim)
+    env.close()
+    single.close()
+
+
+def test_seed_makes_reset_deterministic():
+    env = PamArmSB3VecEnv(3, env_id="PamArmRandom-v0", **REALISM)
+    actions = _actions(env.action_space, 3, 30)
+
+    def run(seed):
+        env.seed(seed)
+        out = [env.reset()]
+        for a in actions:
+            out.append(env.step(a)[0])
+        return np.stack(out)
+
+    a, b, c = run(5), run(5), run(6)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
+    assert np.array_equal(a[0, 1:], c[0, :2])  # sub-env i is seeded with seed + i
+    # Seeds are used once: the next reset continues the generators.
+    env.seed(5)
+    first = env.reset()
+    assert not np.array_equal(env.reset(), first)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id,kwargs", [
+    ("PamArm-v0", dict(control="valves")),
+    ("PamArmReach-v0", dict(REALISM, control="valves")),
+    ("PamArmReach-v0", dict(REALISM, control="pressure")),
+    ("PamArmRandom-v0", dict(control="pressure")),
+])
+def test_equals_dummy_vec_env(env_id, kwargs):
+    n, seed = 3, 42
+    steps = pam_gym.VARIANTS[env_id][1]
+    native = PamArmSB3VecEnv(n, env_id=env_id, **kwargs)
+    dummy = DummyVecEnv([lambda: gym.make(env_id, **kwargs) for _ in range(n)])
+    native.seed(seed)
+    dummy.seed(seed)
+    assert np.array_equal(native.reset(), dummy.reset())
+    actions = _actions(native.action_space, n, 2 * steps + 10)
+    for k, a in enumerate(actions):
+        n_obs, n_rew, n_done, n_info = native.step(a)
+        d_obs, d_rew, d_done, d_info = dummy.step(a)
+        where = f"step {k + 1}"
+        assert np.array_equal(n_obs, d_obs), where
+        assert n_obs.dtype == d_obs.dtype and n_rew.dtype == d_rew.dtype, where
+        assert np.array_equal(n_rew, d_rew), where
+        assert np.array_equal(n_done, d_done), where
+        for i in np.flatnonzero(d_done):
+            assert np.array_equal(n_info[i]["terminal_observation"], d_info[i]["terminal_observation"]), where
+            assert n_info[i]["TimeLimit.truncated"] == d_info[i]["TimeLimit.truncated"], where
+    assert k + 1 > 2 * steps
+    # A later reset without seed continues every sub-env's generator in both.
+    assert np.array_equal(native.reset(), dummy.reset())
+    native.close()
+    dummy.close()
+
+
+def test_under_vec_normalize_and_vec_monitor():
+    n = 8
+    env = VecNormalize(VecMonitor(PamArmSB3VecEnv(n, env_id="PamArmReach-v0", **REALISM)), gamma=0.99)
+    env.seed(0)
+    obs = env.reset()
+    assert obs.shape == (n, env.observation_space.shape[0]) and np.all(np.isfinite(obs))
+    actions = _actions(env.action_space, n, 230)
+    episodes = []
+    for a in actions:
+        obs, rewards, dones, infos = env.step(a)
+        assert np.all(np.isfinite(obs)) and np.all(np.abs(obs) <= env.clip_obs)
+        assert np.all(np.isfinite(rewards)) and rewards.shape == (n,)
+        for i in np.flatnonzero(dones):
+            episodes.append(infos[i]["episode"])
+            assert np.all(np.isfinite(infos[i]["terminal_observation"]))
+    assert len(episodes) == 2 * n
+    assert all(ep["l"] == 100 for ep in episodes)
+    assert env.obs_rms.count > 230 * n
+    env.close()
+
+
+@pytest.mark.parametrize("control", CONTROLS)
+def test_tiny_ppo_learns_on_it(control):
+    env = VecNormalize(VecMonitor(PamArmSB3VecEnv(4, control=control)))
+    model = PPO("MlpPolicy", env, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu", verbose=0)
+    model.learn(256)
+    assert model.num_timesteps >= 256
+    obs = env.reset()
+    action, _ = model.predict(obs, deterministic=True)
+    assert action.shape == (4,) + env.action_space.shape
+    env.close()
