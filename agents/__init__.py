@@ -1,0 +1,38 @@
+"""Controllers for PamArm with one interface (``agents.base.Agent``) and a registry.
+
+    import agents
+    agent = agents.make("fuzzy-valve", env)          # env, vector env, or (obs_space, action_space)
+    agent.reset(seed=0)
+    action = agent.act(obs)                          # (obs_dim,) or (N, obs_dim)
+
+Registered names (``agents.names()``):
+
+- ``fuzzy-valve``: the paper's case 1, Table 1 on binary valves (``agents.fuzzy_agents.FuzzyValveAgent``).
+- ``fuzzy-pressure``: the paper's case 2, Table 2 on pressure deltas (``FuzzyPressureAgent``).
+- ``fuzzy-valve-tuned``, ``fuzzy-pressure-tuned``: the same with the ranges in
+  ``agents/tuned/<name>.yml`` (``python -m baselines.tune_fuzzy``); keyword arguments override them.
+- ``pid``, ``fuzzy-pid``: PID and fuzzy gain-scheduled PID (``agents.pid``), either control mode,
+  chosen from the action space.
+- ``sb3``: a saved Stable-Baselines3 model (``agents.sb3_agent.SB3Agent``; needs ``pam-gym[sb3]``).
+"""
+
+from agents.base import Agent, control_of, make, names, register, spaces_of
+from agents.fuzzy_agents import FuzzyPressureAgent, FuzzyValveAgent, make_tuned
+from agents.pid import FuzzyPIDAgent, PIDAgent
+
+
+def _sb3(observation_space, action_space, **params):
+    from agents.sb3_agent import SB3Agent  # stable_baselines3 is imported only here
+    return SB3Agent(observation_space, action_space, **params)
+
+
+register("fuzzy-valve", FuzzyValveAgent)
+register("fuzzy-pressure", FuzzyPressureAgent)
+register("fuzzy-valve-tuned", make_tuned(FuzzyValveAgent, "fuzzy-valve-tuned"))
+register("fuzzy-pressure-tuned", make_tuned(FuzzyPressureAgent, "fuzzy-pressure-tuned"))
+register("pid", PIDAgent)
+register("fuzzy-pid", FuzzyPIDAgent)
+register("sb3", _sb3)
+
+__all__ = ["Agent", "FuzzyPIDAgent", "FuzzyPressureAgent", "FuzzyValveAgent", "PIDAgent", "control_of",
+           "make", "names", "register", "spaces_of"]

@@ -25,6 +25,7 @@ import os
 import platform
 import resource
 import statistics
+import sys
 import time
 import tracemalloc
 from dataclasses import dataclass
@@ -62,12 +63,21 @@ class Budget:
     ppo_n_steps: int
     ppo_timesteps: int  # per timed PPO run
     memory_steps: int | None  # steps of the memory probe; None: one episode cycle and a step
+    trace_n: int  # arms of the tracemalloc probe (slow: tracing makes the per-arm resets ~5x slower)
 
 
 FULL = dict(env_actions=500, vector_steps=None, kernel_steps=20, ppo_n_steps=32, ppo_timesteps=4096,
-            memory_steps=None)
+            memory_steps=None, trace_n=MEMORY_N)
 QUICK = dict(seconds=0.02, env_actions=50, vector_steps=2, kernel_steps=2, ppo_n_steps=8, ppo_timesteps=512,
-             memory_steps=3)
+             memory_steps=3, trace_n=256)
+
+
+_T0 = time.perf_counter()
+
+
+def progress(what: str) -> None:
+    """One line on stderr per measurement, so that a slow run shows where it is."""
+    print(f"[bench {time.perf_counter() - _T0:6.1f} s] {what}", file=sys.stderr, flush=True)
 
 
 @dataclass
@@ -82,6 +92,7 @@ class Row:
 
 def rate(run: Callable[[], int], seconds: float) -> float:
     """Median over three runs of (units done by ``run`` calls) / (time), each run lasting >= seconds."""
+    progress(getattr(run, "label", "..."))
     run()  # warm-up (numba compilation, caches)
     rates = []
     for _ in range(3):
@@ -111,6 +122,7 @@ def kernel_rate(n: int, parallel: bool, budget: Budget) -> float:
             batch.step(u)
         return len(commands) * n
 
+    run.label = f"kernel N={n} parallel={parallel}"
     return rate(run, budget.seconds)
 
 
@@ -128,6 +140,7 @@ def env_rate(env_id: str, budget: Budget, **kwargs) -> float:
                 env.reset()
         return len(actions)
 
+    run.label = f"{env_id} {kwargs or ''} (gym.make)"
     r = rate(run, budget.seconds)
     env.close()
     return r
@@ -157,6 +170,7 @@ def vector_rate(n: int, budget: Budget, **kwargs) -> float:
             k = (k + 1) % cycle
         return steps * n
 
+    run.label = f"{ENV_ID} make_vec N={n} {kwargs or ''}"
     r = rate(run, budget.seconds)
     venv.close()
     return r
@@ -187,10 +201,42 @@ def _array_bytes(*objs) -> int:
     return total
 
 
+def _proc_status_kib(field: str) -> int | None:
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith(field + ":"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def _rss_kib() -> int | None:
+    return _proc_status_kib("VmRSS")
+
+
+def _peak_rss_kib() -> int | None:
+    return _proc_status_kib("VmHWM")
+
+
+def _reset_peak_rss() -> bool:
+    """Reset the process's peak RSS (VmHWM) to its current RSS (Linux >= 4.0); False if impossible."""
+    if _rss_kib() is None or _peak_rss_kib() is None:
+        return False
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+    except OSError:
+        return False
+    return True
+
+
 def memory_rows(budget: Budget) -> list[Row]:
     """Memory of a native vector env of MEMORY_N arms: nbytes of its state and buffers, the growth of
     the process's peak RSS while building, resetting and stepping it (run first, before the other
-    measurements raise the high-water mark), and the tracemalloc peak of the same work."""
+    measurements raise the high-water mark), and the tracemalloc peak of the same work (with
+    ``budget.trace_n`` arms)."""
     warm = gym.make_vec(ENV_ID, num_envs=2)  # load the kernels before measuring
     warm.reset(seed=0)
     warm.step(np.zeros((2, 8), dtype=np.int8))
@@ -199,23 +245,30 @@ def memory_rows(budget: Budget) -> list[Row]:
     steps = pam_gym.VARIANTS[ENV_ID][1] + 2 if budget.memory_steps is None else budget.memory_steps
     actions = (np.random.default_rng(0).random((steps, n, 8)) < 0.3).astype(np.int8)
 
-    def work():
-        venv = gym.make_vec(ENV_ID, num_envs=n)
+    def work(n_arms: int):
+        venv = gym.make_vec(ENV_ID, num_envs=n_arms)
         venv.reset(seed=0)
         for a in actions:
-            venv.step(a)
+            venv.step(a[:n_arms])
         return venv
 
+    progress(f"memory probe N={n}")
     gc.collect()
-    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
-    venv = work()
-    rss_delta_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0) * 1024 / 1e6
+    rss0, reset_peak = _rss_kib(), _reset_peak_rss()
+    maxrss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
+    venv = work(n)
+    if reset_peak:  # the high-water mark was reset to the current RSS: peak - RSS before
+        rss_delta_mb = (_peak_rss_kib() - rss0) * 1024 / 1e6
+        rss_how = "peak RSS growth (VmHWM reset by /proc/self/clear_refs)"
+    else:  # ru_maxrss delta: 0 unless the work exceeds the process's earlier peak
+        rss_delta_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - maxrss0) * 1024 / 1e6
+        rss_how = "peak RSS growth (getrusage maxrss delta)"
     nbytes = _array_bytes(venv, venv._core, venv._core.batch)
     state_mb = venv._core.batch.state.nbytes / 1e6
     del venv
     gc.collect()
     tracemalloc.start()
-    venv = work()
+    venv = work(budget.trace_n)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     del venv
@@ -223,9 +276,9 @@ def memory_rows(budget: Budget) -> list[Row]:
     return [
         Row(f"memory N={n}: arm state matrix (batch.state)", state_mb, "MB", fmt="{:,.2f}"),
         Row(f"memory N={n}: state + vector env buffers (sum of nbytes)", nbytes / 1e6, "MB", fmt="{:,.1f}"),
-        Row(f"memory N={n}: peak traced allocations, make_vec + reset + {steps} steps (tracemalloc)",
+        Row(f"memory N={budget.trace_n}: peak traced allocations, make_vec + reset + {steps} steps (tracemalloc)",
             peak / 1e6, "MB", fmt="{:,.1f}"),
-        Row(f"memory N={n}: peak RSS growth, same work (getrusage maxrss delta)", rss_delta_mb, "MB",
+        Row(f"memory N={n}: {rss_how}, make_vec + reset + {steps} steps", rss_delta_mb, "MB",
             fmt="{:,.1f}"),
     ]
 
@@ -240,10 +293,14 @@ def ppo_rows(budget: Budget) -> list[Row]:
     from baselines.sb3_vec_env import PamArmSB3VecEnv
 
     n = PPO_N_ENVS
+    # One torch thread: on a CPU shared with the env (and with other processes) torch's thread pool
+    # slows these tiny MLPs down by an order of magnitude; the same for both VecEnvs.
+    torch.set_num_threads(1)
     hyper = dict(n_steps=budget.ppo_n_steps, batch_size=min(512, n * budget.ppo_n_steps), n_epochs=4,
                  seed=0, device="cpu", verbose=0)
 
-    def fps(make_vec_env) -> float:
+    def fps(make_vec_env, label: str) -> float:
+        progress(f"SB3 PPO n_envs={n} {label}")
         env = VecNormalize(VecMonitor(make_vec_env()))
         model = PPO("MlpPolicy", env, **hyper)
         model.learn(n * budget.ppo_n_steps)  # warm-up: one rollout and update
@@ -255,8 +312,8 @@ def ppo_rows(budget: Budget) -> list[Row]:
         env.close()
         return statistics.median(rates)
 
-    native = fps(lambda: PamArmSB3VecEnv(n, env_id=ENV_ID))
-    dummy = fps(lambda: DummyVecEnv([lambda: gym.make(ENV_ID) for _ in range(n)]))
+    native = fps(lambda: PamArmSB3VecEnv(n, env_id=ENV_ID), "native")
+    dummy = fps(lambda: DummyVecEnv([lambda: gym.make(ENV_ID) for _ in range(n)]), "DummyVecEnv")
     desc = (f"n_steps={hyper['n_steps']}, batch {hyper['batch_size']}, {hyper['n_epochs']} epochs, "
             f"{budget.ppo_timesteps} steps/run, torch threads {torch.get_num_threads()}")
     return [

@@ -47,7 +47,8 @@ def _dynamic_pressures(P, q, qd, qdd, p_b, p_c):
     hh = P[I_M2] * P[I_L1] * P[I_LC2] * math.sin(th2)
     g1, g2 = dynamics.gravity_torques(math.cos(th1), math.cos(th1 + th2), P)
     # generalised muscle torques needed: M qdd - (Coriolis) + G + joint damping (- spring on joint 1)
-    tau1 = m11 * qdd[0] + m12 * qdd[1] - hh * (2 * w1 * w2 + w2 * w2) + g1 + P[I_B1] * w1 - dynamics.spring_torque(th1, P)
+    tau1 = (m11 * qdd[0] + m12 * qdd[1] - hh * (2 * w1 * w2 + w2 * w2) + g1 + P[I_B1] * w1
+            - dynamics.spring_torque(th1, P))
     tau2 = m12 * qdd[0] + m22 * qdd[1] + hh * w1 * w1 + g2 + P[I_B2] * w2
 
     def force(i, p):
@@ -83,7 +84,8 @@ def print_table(n=11, p_mid_bar=P_MID_BAR):
     print(f"paper line, pB = pC = {p_mid_bar} bar gauge; pressures in bar gauge")
     print("   t [s]  th1 [deg]  th2 [deg]     pA     pB     pC     pD |  pA dyn  pD dyn")
     for r in equilibrium_table(n, p_mid_bar):
-        print(f"{r[0]:8.2f} {r[1]:10.2f} {r[2]:10.2f} {r[3]:6.3f} {r[4]:6.3f} {r[5]:6.3f} {r[6]:6.3f} | {r[7]:7.3f} {r[8]:7.3f}")
+        print(f"{r[0]:8.2f} {r[1]:10.2f} {r[2]:10.2f} " + " ".join(f"{v:6.3f}" for v in r[3:7])
+              + f" | {r[7]:7.3f} {r[8]:7.3f}")
 
 
 def cocontraction_range(params=None, step_bar=0.05):

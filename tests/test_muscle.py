@@ -74,7 +74,8 @@ def test_force_zero_at_or_below_threshold_and_never_negative(packed_default):
     P = packed_default
     h0, p_atm, p_th = P[I_H_REST], P[I_P_ATM], P[I_P_TH]
     hs = np.linspace(0.5 * h0, 1.02 * h0, 27)  # past the zero-force contraction and beyond rest length
-    ps = np.concatenate([np.linspace(0.5 * p_atm, p_atm + p_th, 13), np.linspace(p_atm + p_th, 1.2 * P[I_P_SUPPLY], 27)])
+    ps = np.concatenate([np.linspace(0.5 * p_atm, p_atm + p_th, 13),
+                         np.linspace(p_atm + p_th, 1.2 * P[I_P_SUPPLY], 27)])
     hdots = np.linspace(-2.0, 2.0, 21)  # m/s, both signs of the damping term
     for h in hs:
         dv = muscle.geometry(h, P)[1]

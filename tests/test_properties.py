@@ -2,8 +2,8 @@
 randomisation ranges, and hostile actions.
 
 The numba kernels are called from Python with ``P = pam_gym.sim.pack(params)``. Examples are
-derandomised (a fixed hypothesis seed), so the suite is reproducible; raise ``max_examples`` locally
-to search harder.
+derandomised (a fixed hypothesis seed), so the suite is reproducible and fast; to search harder, set
+``PAM_GYM_HYPOTHESIS_SCALE=50`` (50 times the examples, random seeds) in the environment.
 
 Pressure bounds. Valves connect a muscle to the supply or to the atmosphere, and the ideal
 proportional valves of pressure mode set the commanded pressure, so a muscle's pressure is expected in
@@ -14,6 +14,7 @@ these examples. (Closed chambers driven hard for longer do leave that band; see 
 
 import dataclasses
 import math
+import os
 
 import gymnasium as gym
 import numpy as np
@@ -34,9 +35,10 @@ P0 = pack(DEFAULT)
 P_SUPPLY0 = DEFAULT.pneumatic.supply_pa
 FIBRE0 = DEFAULT.muscle.fibre_length_m
 
-fast = settings(deadline=None, max_examples=40, derandomize=True,
+SCALE = int(os.environ.get("PAM_GYM_HYPOTHESIS_SCALE", "1"))
+fast = settings(deadline=None, max_examples=40 * SCALE, derandomize=SCALE == 1,
                 suppress_health_check=[HealthCheck.too_slow])
-slow = settings(deadline=None, max_examples=12, derandomize=True,
+slow = settings(deadline=None, max_examples=12 * SCALE, derandomize=SCALE == 1,
                 suppress_health_check=[HealthCheck.too_slow])
 
 finite = dict(allow_nan=False, allow_infinity=False)

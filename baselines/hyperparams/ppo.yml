@@ -3,7 +3,7 @@
 # Floats need a dot or an exponent with a dot (3.0e-4): yaml.safe_load reads "3e-4" as a string.
 PamArmRandom-v0-valves: &ppo_valves
   n_envs: 64
-  n_timesteps: 2000000
+  n_timesteps: 10000000
   policy: MlpPolicy
   normalize: {norm_obs: true, norm_reward: true}
   n_steps: 64
@@ -16,8 +16,8 @@ PamArmRandom-v0-valves: &ppo_valves
   ent_coef: 0.0
   max_grad_norm: 0.5
   policy_kwargs: {net_arch: {pi: [64, 64], vf: [64, 64]}, activation_fn: tanh}
-  eval_freq: 200000
-  checkpoint_freq: 500000
+  eval_freq: 250000
+  checkpoint_freq: 1000000
   n_eval_episodes: 20
 PamArmRandom-v0-pressure:
   <<: *ppo_valves
