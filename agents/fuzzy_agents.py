@@ -84,7 +84,7 @@ class FuzzyValveAgent(Agent):
     def _act_batch(self, obs: np.ndarray) -> np.ndarray:
         e, e_dot = tracking_error(obs)
         # Dividing by the per-joint ranges here and passing ranges of 1 is fuzzy_valve_bits' own scaling.
-        bits = fuzzy_valve_bits(e * self._inv[:2], e_dot * self._inv[2:], 1.0, 1.0, self.and_op)
+        bits = fuzzy_valve_bits(e * self._inv[..., :2], e_dot * self._inv[..., 2:], 1.0, 1.0, self.and_op)
         return bits.astype(np.int8)
 
 
@@ -127,9 +127,31 @@ class FuzzyPressureAgent(Agent):
 
     def _act_batch(self, obs: np.ndarray) -> np.ndarray:
         e, e_dot = tracking_error(obs)
-        dp = fuzzy_pressure_deltas(e * self._inv[:2], e_dot * self._inv[2:], 1.0, 1.0, 1.0, self.and_op)
+        dp = fuzzy_pressure_deltas(e * self._inv[..., :2], e_dot * self._inv[..., 2:], 1.0, 1.0, 1.0,
+                                   self.and_op)
         dp *= self._out_scale
         return np.clip(dp, -1.0, 1.0, out=dp).astype(np.float32)
+
+
+def stack_rows(members: list[Agent], rows_each: int) -> Agent:
+    """One fuzzy agent acting for several parameter sets at once (for tuning a population in one batch).
+
+    ``members`` are agents of one class (FuzzyValveAgent or FuzzyPressureAgent) with the same and_op and
+    env_dp_max_pa; the result applies member p's ranges to rows [p rows_each, (p + 1) rows_each) of a
+    batch of len(members) * rows_each observations, with the same actions as the members would give.
+    """
+    first = members[0]
+    if not isinstance(first, (FuzzyValveAgent, FuzzyPressureAgent)) or any(
+            type(m) is not type(first) or m.and_op != first.and_op
+            or getattr(m, "env_dp_max_pa", None) != getattr(first, "env_dp_max_pa", None) for m in members):
+        raise ValueError("stack_rows needs fuzzy agents of one class with the same and_op and env_dp_max_pa")
+    import copy
+
+    stacked = copy.copy(first)
+    stacked._inv = np.repeat(np.stack([m._inv for m in members]), rows_each, axis=0)
+    if isinstance(first, FuzzyPressureAgent):
+        stacked._out_scale = np.repeat(np.stack([m._out_scale for m in members]), rows_each, axis=0)
+    return stacked
 
 
 def tuned_path(name: str) -> Path:

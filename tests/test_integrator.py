@@ -222,18 +222,11 @@ def exhaust_and_slam(seed=0):
     return pattern[rng.integers(0, 3, (5, 4))].reshape(5, N_INPUT).repeat(20, axis=0)
 
 
-class StepErrorAboveBound(Exception):
-    """The default step's angle error exceeds the issue's 1e-6 rad."""
-
-
-@pytest.mark.xfail(strict=True, raises=StepErrorAboveBound,
-                   reason="end-stop contact: the Hunt-Crossley torque has a kink at first contact (stiffness "
-                   "2000 N m/rad) and fixed-step RK4 is only ~1st-2nd order across it: 1.3e-5 rad at the default "
-                   "step here; the 1e-6 rad bound holds for contact-free motion")
 def test_default_step_with_end_stop_contact(packed_default):
+    """The C1 contact law (quadratic ramp-in, damping proportional to the elastic torque) keeps RK4
+    accurate across impacts: the default step meets the 1e-6 rad bound with the arm slamming into a stop."""
     P = packed_default
     errs, ref = angle_errors(P, MODE_VALVES, exhaust_and_slam(0), DTS)
     assert ref[:, 0].min() < P[I_TH_MIN1] or ref[:, 1].max() > P[I_TH_MAX2]  # it does hit a stop
-    assert np.all(np.isfinite(errs)) and errs[1] < 1e-4  # small, but ...
-    if not errs[1] < 1e-6:  # ... not within the bound
-        raise StepErrorAboveBound(f"angle errors at dt = {DTS} s: {errs} rad")
+    assert errs[1] < 1e-6, f"angle errors at dt = {DTS} s: {errs} rad"
+    assert errs[0] > errs[1] > errs[2], errs  # and it converges

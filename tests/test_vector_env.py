@@ -14,6 +14,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import textwrap
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -210,6 +214,22 @@ def test_same_step_autoreset(control):
     venv.close()
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "bug in pam_gym/envs/vector.py step() (same_step branch): infos are computed before the reset, so "
+    "a reset sub-env's infos describe the finished episode and there is no infos['final_info']; "
+    "Gymnasium's SAME_STEP (SyncVectorEnv) returns the reset infos and puts the last step's infos in "
+    "infos['final_info'] (mask infos['_final_info']). Remove this marker once fixed."))
+def test_same_step_infos_follow_gymnasium():
+    venv = PamArmVectorEnv(num_envs=2, autoreset_mode="same_step")
+    venv.reset(seed=0)
+    for _ in range(venv.max_episode_steps):
+        obs, _, _, trunc, infos = venv.step(np.zeros((2, 8), dtype=np.int8))
+    assert trunc.all()
+    assert np.all(infos["time_s"] == 0.0)  # the new episode's infos, like its observation
+    assert np.array_equal(infos["_final_info"], trunc)
+    assert np.all(infos["final_info"]["time_s"] == 1.0)
+
+
 def test_same_step_equals_next_step_shifted():
     """SAME_STEP's episodes are NEXT_STEP's with the autoreset steps cut out."""
     steps, horizon = 100, 215
@@ -356,6 +376,38 @@ def test_serial_and_parallel_kernels_identical(kwargs):
     for a, b in zip(*runs):
         assert np.array_equal(a, b)
     assert runs[0][3].any()  # the run crossed an episode end
+
+
+_THREADING_PROBE = textwrap.dedent("""
+    import numba, numpy as np
+    from pam_gym.sim import N_INPUT, ArmBatch, PamArmParams, pack
+
+    def layer():
+        try:
+            return numba.threading_layer()
+        except ValueError:  # no parallel region has run in this process
+            return "none"
+
+    params = np.tile(pack(PamArmParams()), (2, 1))
+    ArmBatch(params, "valves", 0.01, parallel=False).step(np.zeros((2, N_INPUT)))
+    serial = layer()
+    ArmBatch(params, "valves", 0.01, parallel=True).step(np.zeros((2, N_INPUT)))
+    print(serial, layer())
+""")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bug in pam_gym/sim/integrator.py (step_serial = kernel(_step_batch); step_parallel = "
+    "parallel_kernel(_step_batch)): both dispatchers wrap one Python function, so with cache=True they "
+    "share one numba cache entry (integrator._step_batch-<line>.py311.nbi, keyed by signature, not by "
+    "the parallel option): whichever build is saved first is what both run, and the 'parallel' kernel "
+    "runs serially (or the serial one threaded). Remove this marker once fixed."))
+def test_serial_build_is_serial_and_parallel_build_is_threaded():
+    """In a fresh process: the serial build starts no threads, the parallel build does."""
+    out = subprocess.run([sys.executable, "-c", _THREADING_PROBE], capture_output=True, text=True,
+                         timeout=300, check=True).stdout.split()
+    assert out[0] == "none", "the serial kernel ran a parallel region"
+    assert out[1] != "none", "the parallel kernel ran no parallel region"
 
 
 def test_parallel_picked_by_batch_size():

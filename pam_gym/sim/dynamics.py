@@ -32,22 +32,32 @@ X_AIR = 8
 N_STATE = 9
 N_INPUT = 8
 MODE_VALVES, MODE_PRESSURE = 0, 1
+#: Penetration [rad] over which an end stop's stiffness ramps in (0.5 deg).
+STOP_RAMP_RAD = 0.0087
 
 
 @inline
 def end_stop_torque(theta, omega, lo, hi, P):
     """Torque [N m] of a stiff end stop at joint limits [lo, hi] rad (Hunt-Crossley contact).
 
-    With penetration d >= 0: torque = -d (k + lambda omega) toward the range, never pulling. The
-    damping grows with d, so the torque is continuous at first contact (no jump for the integrator).
+    With penetration d >= 0 the elastic torque s(d) ramps in quadratically over the first STOP_RAMP_RAD
+    and is linear with stiffness k beyond: s = k d^2 / (2 d_r) for d < d_r, k (d - d_r / 2) after.
+    The damping scales with it: torque = -s(d) (1 + (lambda / k) omega) toward the range, never pulling.
+    The torque is thus continuously differentiable at first contact, which keeps RK4's error small
+    across the impact.
     """
     if theta > hi:
-        t = -(theta - hi) * (P[I_K_STOP] + P[I_B_STOP] * omega)
-        return t if t < 0.0 else 0.0
-    if theta < lo:
-        t = (lo - theta) * (P[I_K_STOP] - P[I_B_STOP] * omega)
-        return t if t > 0.0 else 0.0
-    return 0.0
+        d, w = theta - hi, omega
+    elif theta < lo:
+        d, w = lo - theta, -omega
+    else:
+        return 0.0
+    k = P[I_K_STOP]
+    s = k * d * d / (2.0 * STOP_RAMP_RAD) if d < STOP_RAMP_RAD else k * (d - 0.5 * STOP_RAMP_RAD)
+    t = s * (1.0 + P[I_B_STOP] / k * w)
+    if t < 0.0:
+        return 0.0
+    return -t if theta > hi else t
 
 
 @inline

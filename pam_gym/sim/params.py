@@ -131,7 +131,7 @@ class ArmParams:
     spring_preload_nm: float = 5.611
     spring_stiffness_nm_per_rad: float = 1.0  # assumed
     stop_stiffness_nm_per_rad: float = 2000.0  # assumed: stiff rubber end stop, ~0.2 deg at 1 rad/s on link 2
-    stop_damping_nm_s_per_rad2: float = 200.0  # assumed: Hunt-Crossley damping lambda
+    stop_damping_nm_s_per_rad2: float = 200.0  # assumed: Hunt-Crossley damping lambda (torque = -s (1 + lambda/k omega))
 
     def __post_init__(self) -> None:
         _check_finite(self)

@@ -1,0 +1,72 @@
+"""The soak of ``baselines/soak.py`` in short: 100k env steps (200 arms x 250 steps per control, so every
+arm also autoresets once with newly drawn parameters), randomised parameters, random held valve and
+pressure commands, warnings as errors. ``make soak`` runs the full 10 M steps.
+"""
+
+import json
+
+import pytest
+
+from baselines import soak as soak_mod
+
+STEPS, NUM_ENVS = 100_000, 200
+
+
+@pytest.fixture(scope="module")
+def report():
+    return soak_mod.soak(steps=STEPS, num_envs=NUM_ENVS, seed=1)
+
+
+def _check(report, control, name):
+    (entry,) = [c for c in report["checks"] if c["control"] == control and c["check"] == name]
+    return entry
+
+
+def test_the_soak_ran_every_step_of_both_controls(report):
+    assert report["env_steps"] >= STEPS
+    for control in soak_mod.CONTROLS:
+        steps = report["controls"][control]["env_steps"]
+        assert steps >= STEPS // 2
+        assert steps // NUM_ENVS > 200  # past the 200-step episode: the autoreset is exercised
+
+
+@pytest.mark.parametrize("control", soak_mod.CONTROLS)
+def test_no_nan_or_inf_and_no_warnings(report, control):
+    assert _check(report, control, "finite")["ok"], report["controls"][control]["worst"]
+    assert not [f for f in report["failures"] if "raised" in f], report["failures"]
+
+
+@pytest.mark.parametrize("control", soak_mod.CONTROLS)
+def test_end_stop_penetration_within_the_documented_bound(report, control):
+    check = _check(report, control, "end-stop penetration")
+    assert check["ok"], (check, report["controls"][control]["worst"])
+
+
+@pytest.mark.parametrize("control", [
+    pytest.param("valves", marks=pytest.mark.xfail(strict=True, reason=(
+        "closed chambers compress and expand isothermally (p dV/dt term of pam_gym/sim/dynamics.py): "
+        "a muscle with both valves shut reaches ~0.77 p_atm when its muscle shortens and ~1.16 "
+        "p_supply when it is stretched; the [p_atm, p_supply] band needs either a model change "
+        "(no sub-atmospheric bladder) or a wider documented allowance"))),
+    pytest.param("pressure", marks=pytest.mark.xfail(strict=True, reason=(
+        "BUG pam_gym/envs/core.py PamArmCore.command: pressure commands are clamped to the base "
+        "p_atm + max_gauge_pa, not to each arm's randomised supply (supply_gauge_pa factor 0.9-1.0), "
+        "so pressures reach 1.084 p_supply"))),
+])
+def test_pressures_within_atmosphere_and_supply(report, control):
+    for name in ("pressure >= p_atm", "pressure <= p_supply"):
+        check = _check(report, control, name)
+        assert check["ok"], (check, report["controls"][control]["worst"])
+
+
+def test_report_fails_when_a_bound_is_violated_and_the_cli_exits_non_zero(tmp_path):
+    r = soak_mod.soak(steps=4000, num_envs=10, seed=2, penetration_bound_deg=-1.0)
+    assert not r["ok"] and any("penetration" in f for f in r["failures"])
+    out = tmp_path / "soak.json"
+    status = soak_mod.main(["--steps", "4000", "--num-envs", "10", "--quiet", "--out", str(out),
+                            "--penetration-bound-deg", "-1", "--pressure-allowance", "1.0"])
+    assert status == 1
+    data = json.loads(out.read_text())
+    assert data["env_steps"] >= 4000 and not data["ok"]
+    assert {c["check"] for c in data["checks"]} >= {"finite", "pressure >= p_atm", "pressure <= p_supply",
+                                                     "end-stop penetration"}
