@@ -27,10 +27,12 @@ from pam_gym.envs.observation import tracking_error
 TUNED_DIR = Path(__file__).resolve().parent / "tuned"
 
 #: Defaults of case 1, from a 30 x 40 log grid on paper_line (valves, 100 Hz): the error sets are so
-#: narrow that e acts almost by its sign, and the rate sets decide when Table 1 brakes.
+#: narrow that e acts almost by its sign, and the rate sets decide when Table 1 brakes. (Wider error
+#: sets track worse: a single 10 ms valve pulse moves a joint by about 2.5 deg here.)
 VALVE_DEFAULTS = {"e_range": 3e-4, "edot_range": 1.0}
-#: Defaults of case 2, from a 25 x 25 log grid on paper_line (pressure, dp_max = the env's 1e4 Pa).
-PRESSURE_DEFAULTS = {"e_range": 0.02, "edot_range": 0.12, "dp_max": 1e4}
+#: Defaults of case 2, from a log grid on paper_line (pressure, dp_max = the env's 1e4 Pa), chosen among
+#: the best there for also tracking random_smooth training trajectories without end-stop contact.
+PRESSURE_DEFAULTS = {"e_range": 0.05, "edot_range": 0.1, "dp_max": 1e4}
 ENV_DP_MAX_PA = 1e4  # PamArmEnv's default dp_max_pa
 
 
@@ -95,8 +97,8 @@ class FuzzyPressureAgent(Agent):
     theta1, dp2 = +M(e2, e2_dot)); the action is dp / env_dp_max_pa clipped to [-1, 1].
 
     Args:
-        e_range: r of the error sets [rad]; scalar or per joint. Default 0.02 rad (1.1 deg).
-        edot_range: r of the error-rate sets [rad/s]; scalar or per joint. Default 0.12 rad/s.
+        e_range: r of the error sets [rad]; scalar or per joint. Default 0.05 rad (2.9 deg).
+        edot_range: r of the error-rate sets [rad/s]; scalar or per joint. Default 0.1 rad/s.
         dp_max: r of the output sets [Pa per control step]; scalar or per joint. Default 1e4 Pa.
         env_dp_max_pa: the env's ``dp_max_pa`` (pressure change at action 1) [Pa]. Default 1e4.
         and_op: rule AND, "min" (default) or "product".

@@ -123,9 +123,12 @@ class PIDAgent(Agent):
                 raise ValueError(f"hysteresis must lie in [0, 1), got {hysteresis!r}")
             self.antagonist = bool(pick(antagonist, "antagonist"))
             self._release = self.deadband * (1.0 - self.hysteresis)
-            self._bits = _AGONIST_BITS + (_ANTAGONIST_BITS if self.antagonist else 0)
+            per_joint_bits = _AGONIST_BITS + (_ANTAGONIST_BITS if self.antagonist else 0)
+            # Row 3 (s1 + 1) + (s2 + 1) of the 9 state pairs -> (8,) bits.
+            self._bits = (per_joint_bits[0][:, None] + per_joint_bits[1][None, :]).reshape(9, 8)
         elif any(v is not None for v in (deadband, hysteresis, antagonist)):
             raise ValueError("deadband, hysteresis and antagonist apply to control='valves' only")
+        self._feed_forward = bool(self.kff.any())
         self._integral: np.ndarray | None = None
         self._relay: np.ndarray | None = None
 
@@ -160,19 +163,25 @@ class PIDAgent(Agent):
         e, e_dot = ob.tracking_error(obs)
         integral = self._integral
         integral += e * self.dt
-        np.clip(integral, -self._i_limit, self._i_limit, out=integral)
+        np.minimum(integral, self._i_limit, out=integral)
+        np.maximum(integral, -self._i_limit, out=integral)
         kp, ki, kd = self._gains(e, e_dot)
-        u = kp * e + ki * integral + kd * e_dot
-        if self.kff.any():
+        u = kp * e
+        u += ki * integral
+        u += kd * e_dot
+        if self._feed_forward:
             u += self.kff * (obs[:, ob.DESIRED_RATES] * ob.OMEGA_SCALE_RAD_S)
         if self.control == "pressure":
             u[:, 0] *= -1.0  # dp1 < 0 raises theta1
-            return np.clip(u, -1.0, 1.0, out=u).astype(np.float32)
+            np.minimum(u, 1.0, out=u)
+            np.maximum(u, -1.0, out=u)
+            return u.astype(np.float32)
         relay = self._relay
-        on = (u > self.deadband).astype(np.int8) - (u < -self.deadband)
-        hold = ((relay > 0) & (u > self._release)) | ((relay < 0) & (u < -self._release))
-        relay[:] = np.where(on != 0, on, np.where(hold, relay, 0))
-        return self._bits[0, relay[:, 0] + 1] + self._bits[1, relay[:, 1] + 1]
+        # up = (u > h) or (on and u > release); down likewise; they exclude each other (release >= 0).
+        up = (u > self.deadband) | ((relay > 0) & (u > self._release))
+        down = (u < -self.deadband) | ((relay < 0) & (u < -self._release))
+        np.subtract(up, down, out=relay, dtype=np.int8, casting="unsafe")
+        return self._bits[3 * relay[:, 0] + relay[:, 1] + 4]
 
 
 #: Fuzzy-PID rule base, [|e| set, |e_dot| set] with sets (Small, Big), each cell the factors

@@ -67,8 +67,22 @@ def parse_key_values(items: list[str] | None) -> dict[str, Any]:
                 value = text
         except Exception:
             value = text
-        out[key.strip()] = value
+        out[key.strip()] = _numbers(value)
     return out
+
+
+def _numbers(value: Any) -> Any:
+    """Strings that are numbers to floats, recursively (YAML 1.1 reads "3e-4" as a string)."""
+    if isinstance(value, list):
+        return [_numbers(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _numbers(v) for k, v in value.items()}
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
 
 
 def write_json_atomic(data: dict, path: str | Path) -> Path:

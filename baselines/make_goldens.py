@@ -6,7 +6,8 @@ For every registered variant (``pam_gym.VARIANTS``) x both controls ("valves", "
 sets (``OPTION_SETS``: "defaults", and "realism" with domain randomisation, sensor noise and
 quantisation, valve dead time and action latency switched on), the env made by ``gym.make`` is reset
 with ``ENV_SEED`` and driven by a fixed action sequence drawn from ``np.random.default_rng(ACTION_SEED)``
-(not from ``action_space.sample``, whose stream belongs to Gymnasium). The sequence covers one full
+(not from ``action_space.sample``, whose stream belongs to Gymnasium; commands are held for
+random spans so that the episodes reach the end stops and full and vented muscles). The sequence covers one full
 episode plus ``EXTRA_STEPS`` steps, so the truncation and the following ``reset()`` without a seed (which
 continues the env's RNG) are inside the record. Every record (a reset or a step) is serialised
 deterministically (:func:`record_parts`): the observation with dtype and shape, the reward as
@@ -139,11 +140,21 @@ def all_cases() -> list[tuple[str, str, str]]:
 
 
 def action_sequence(control: str, n: int, seed: int = ACTION_SEED) -> list[np.ndarray]:
-    """n actions from a generator of their own. Pressure actions reach beyond [-1, 1] (clipped)."""
+    """n actions from a generator of their own, held for random spans (a new command with probability
+    0.08 per step for valves, 0.25 for pressure deltas) so that the episodes reach full and vented
+    muscles and the end stops. Valve commands fill, vent, hold or open both valves of each muscle;
+    pressure actions reach beyond [-1, 1] (clipped by the env)."""
     rng = np.random.default_rng(seed)
-    if control == "valves":
-        return list(rng.integers(0, 2, size=(n, 8)).astype(np.int8))
-    return list(rng.uniform(-1.2, 1.2, size=(n, 2)).astype(np.float32))
+    out, current = [], None
+    for _ in range(n):
+        if current is None or rng.random() < (0.08 if control == "valves" else 0.25):
+            if control == "valves":  # per muscle: fill, vent, hold or both valves open
+                modes = rng.choice(4, size=4, p=[0.35, 0.35, 0.2, 0.1])
+                current = np.array([[1, 0], [0, 1], [0, 0], [1, 1]], np.int8)[modes].reshape(8)
+            else:
+                current = rng.uniform(-1.2, 1.2, 2).astype(np.float32)
+        out.append(current.copy())
+    return out
 
 
 def actions_digest(actions: Iterable[np.ndarray]) -> str:
@@ -268,12 +279,9 @@ def compare_case(stored: dict, now: dict) -> str | None:
     raw = now["raw"][first]
     diverged = [c for c, o in zip(now["components"], old) if part_digest(raw[c]) != o]
     where = _describe_record(now["kinds"], first)
-    extra = ""
-    if "obs" in diverged:
-        extra = f"; obs now {np.frombuffer(raw['obs'].split(b':', 1)[1], dtype=np.float32)!r}"
     return (f"{name}: first divergence at {where} (0-based record index; env seed {ENV_SEED}, "
             f"actions from default_rng({ACTION_SEED})): {', '.join(diverged) or 'digest only'} differ "
-            f"(stored {stored['steps'][first]}, now {now['steps'][first]}){extra}")
+            f"(stored {stored['steps'][first]}, now {now['steps'][first]})")
 
 
 def check(path: Path = GOLDEN_PATH) -> list[str]:

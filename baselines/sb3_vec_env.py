@@ -4,6 +4,11 @@
 ``gym.make(env_id, **env_kwargs)`` envs: auto-reset in the same step, ``infos[i]["terminal_observation"]``
 and ``infos[i]["TimeLimit.truncated"]`` at episode ends, seeds from ``seed()`` used at the next reset.
 It works under VecNormalize and VecMonitor.
+
+Per-step infos are empty dicts except at episode ends, because building N info dicts per step would
+cost more than the physics at large N; name the entries you need with ``info_keys`` (e.g.
+``("joint_error", "air_used")`` for ``VecMonitor(info_keywords=...)``) and they are copied into every
+sub-env's info dict each step.
 """
 
 from __future__ import annotations
@@ -21,7 +26,8 @@ from pam_gym.envs.vector import PamArmVectorEnv
 class PamArmSB3VecEnv(VecEnv):
     """SB3 VecEnv of ``num_envs`` PamArm envs of variant ``env_id`` with ``env_kwargs``."""
 
-    def __init__(self, num_envs: int, env_id: str = "PamArm-v0", **env_kwargs: Any) -> None:
+    def __init__(self, num_envs: int, env_id: str = "PamArm-v0", info_keys: Sequence[str] = (),
+                 **env_kwargs: Any) -> None:
         if env_id not in pam_gym.VARIANTS:
             raise ValueError(f"env_id must be one of {sorted(pam_gym.VARIANTS)}, got {env_id!r}")
         spec = gym.spec(env_id)
@@ -30,6 +36,11 @@ class PamArmSB3VecEnv(VecEnv):
         self.render_mode = None
         super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
         self._actions: np.ndarray | None = None
+        self.info_keys = tuple(info_keys)
+        known = set(self.venv.current_infos())
+        unknown = sorted(set(self.info_keys) - known)
+        if unknown:
+            raise ValueError(f"unknown info_keys {unknown}; valid: {sorted(known)}")
 
     def reset(self) -> np.ndarray:
         seeds = self._seeds if any(s is not None for s in self._seeds) else None
@@ -45,6 +56,12 @@ class PamArmSB3VecEnv(VecEnv):
         obs, rewards, terminated, truncated, infos = self.venv.step(self._actions)
         dones = terminated | truncated
         out = [{} for _ in range(self.num_envs)]
+        if self.info_keys:
+            last = infos.get("final_info", infos)
+            for key in self.info_keys:
+                for i in range(self.num_envs):
+                    value = (last if dones[i] else infos)[key]
+                    out[i][key] = {k: v[i] for k, v in value.items()} if isinstance(value, dict) else value[i]
         for i in np.flatnonzero(dones):
             out[i]["terminal_observation"] = infos["final_obs"][i]
             out[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
@@ -62,8 +79,9 @@ class PamArmSB3VecEnv(VecEnv):
         raise AttributeError("PamArmSB3VecEnv sub-envs share one configuration; set_attr is not supported")
 
     def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
-        method = getattr(self.venv, method_name)
-        return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+        """Call the method once on the batched env (it serves every sub-env) and repeat its result."""
+        result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
+        return [result for _ in self._get_indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices=None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]

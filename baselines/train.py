@@ -515,6 +515,10 @@ def main(argv=None) -> int:
         for k in ("algo", "env", "control"):
             if k in prev and prev[k] != getattr(args, k):
                 raise SystemExit(f"error: --resume: {out} holds a run with {k}={prev[k]!r}, not {getattr(args, k)!r}")
+        prev_n = (prev.get("eval") or {}).get("n_eval_episodes", n_eval)
+        if prev_n != n_eval:
+            raise SystemExit(f"error: --resume: {out} was evaluated on {prev_n} held-out episodes, not {n_eval}; "
+                             f"pass --n-eval-episodes {prev_n}")
 
     import torch
     torch.set_num_threads(max(args.torch_threads, 1))
@@ -598,10 +602,14 @@ def main(argv=None) -> int:
         print(f"Interrupted at {model.num_timesteps} steps; checkpoint written. Continue with the same "
               f"command plus --resume.", file=sys.stderr, flush=True)
         return 130
-    if not ev.log["timesteps"] or ev.log["timesteps"][-1] != model.num_timesteps:
-        ev.num_timesteps = model.num_timesteps
-        ev._next = model.num_timesteps
-        ev._on_step()  # final evaluation at the last step
+    # Final evaluation of the weights being saved. An evaluation logged at this same step ran inside the
+    # last rollout, before that rollout's update, so it is replaced.
+    if ev.log["timesteps"] and ev.log["timesteps"][-1] == model.num_timesteps:
+        for v in ev.log.values():
+            v.pop()
+    ev.num_timesteps = model.num_timesteps
+    ev._next = model.num_timesteps
+    ev._on_step()
     ck.save_now()
     vn = model.get_vec_normalize_env()
     if vn is not None:

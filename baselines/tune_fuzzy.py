@@ -218,7 +218,7 @@ def tune(agent: str, control: str, episodes: int = 8, maxiter: int = 40, popsize
         "objective_definition": "0.5 J(paper_line) + 0.5 mean J(random_smooth train); J = (RMS e1 + RMS e2)/2 "
                                 f"[deg] + {air_weight} * air [NL] + {CONTACT_PENALTY_DEG} * contact fraction",
         "optimizer": {"method": "scipy.optimize.differential_evolution", "seed": seed, "maxiter": maxiter,
-                      "popsize": popsize, "nfev": int(result.nfev), "nit": int(result.nit),
+                      "popsize": popsize, "evaluations": objective.n_evals, "nit": int(result.nit),
                       "message": str(result.message), "space": "log10" if not shared else "log10, shared joints",
                       "bounds": {f"{p.name}" + ("" if j is None else f"[{j}]"): [p.low, p.high]
                                  for p, j in space.slots}},

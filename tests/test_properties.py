@@ -324,3 +324,17 @@ def test_finite_out_of_range_pressure_actions_act_as_clipped(actions, dtype):
         o2, r2, _, _, i2 = clipped.step(np.clip(a, -1.0, 1.0))
         assert np.array_equal(o1, o2) and r1 == r2
         assert np.array_equal(i1["pressures"], i2["pressures"])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG pam_gym/envs/core.py PamArmCore.command: pressure commands are clamped to the base "
+    "p_atm + max_gauge_pa for every arm, not to the arm's own (randomised) supply; with "
+    "supply_gauge_pa at 0.9 x 3.5 bar (the low end of DEFAULT_RANDOMIZATION) the pressures reach "
+    "1.084 p_supply"))
+def test_pressure_commands_stay_below_the_arms_own_supply():
+    params = apply_factors({"pneumatic.supply_gauge_pa": 0.9})
+    env = gym.make("PamArm-v0", control="pressure", params=params)
+    env.reset(seed=0)
+    for _ in range(40):
+        *_, info = env.step(np.array([1.0, 1.0], np.float32))
+    assert info["pressures"].max() <= params.pneumatic.supply_pa * (1 + PRESSURE_ALLOWANCE)

@@ -158,13 +158,23 @@ def test_under_vec_normalize_and_vec_monitor():
     env.close()
 
 
-@pytest.mark.parametrize("control", CONTROLS)
-def test_tiny_ppo_learns_on_it(control):
-    env = VecNormalize(VecMonitor(PamArmSB3VecEnv(4, control=control)))
-    model = PPO("MlpPolicy", env, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu", verbose=0)
-    model.learn(256)
-    assert model.num_timesteps >= 256
-    obs = env.reset()
-    action, _ = model.predict(obs, deterministic=True)
-    assert action.shape == (4,) + env.action_space.shape
-    env.close()
+@pytest.fixture
+def one_torch_thread():
+    """Tiny MLPs run much faster on one torch thread, above all on a shared, loaded CPU."""
+    torch = pytest.importorskip("torch")
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
+
+
+def test_tiny_ppo_learns_on_it(one_torch_thread):
+    for control in CONTROLS:  # one test: the first PPO of a process pays torch's start-up
+        env = VecNormalize(VecMonitor(PamArmSB3VecEnv(4, control=control)))
+        model = PPO("MlpPolicy", env, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu", verbose=0)
+        model.learn(256)
+        assert model.num_timesteps >= 256
+        obs = env.reset()
+        action, _ = model.predict(obs, deterministic=True)
+        assert action.shape == (4,) + env.action_space.shape
+        env.close()

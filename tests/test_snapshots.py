@@ -229,3 +229,21 @@ def test_get_state_before_reset_raises():
         PamArmEnv().get_state()
     with pytest.raises(RuntimeError, match="reset"):
         gym.make("PamArm-v0", control="pressure").unwrapped.get_state()
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG pam_gym/envs/pam_arm.py get_state/set_state: the snapshot lacks the TimeLimit wrapper's "
+    "elapsed-step count, so after env.unwrapped.set_state() on a gym.make env the truncation comes "
+    "when the wrapper's own count runs out (10 steps after restoring a step-60 snapshot, not 40)"))
+def test_set_state_through_gym_make_keeps_the_truncation_step():
+    env = gym.make("PamArm-v0")
+    env.reset(seed=0)
+    actions = _actions("valves", 100)
+    for a in actions[:60]:
+        env.step(a)
+    snap = env.unwrapped.get_state()
+    for a in actions[60:90]:
+        env.step(a)
+    env.unwrapped.set_state(snap)
+    truncated_at = next(k for k, a in enumerate(actions[60:], start=61) if env.step(a)[3])
+    assert truncated_at == 100

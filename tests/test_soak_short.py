@@ -45,9 +45,10 @@ def test_end_stop_penetration_within_the_documented_bound(report, control):
 @pytest.mark.parametrize("control", [
     pytest.param("valves", marks=pytest.mark.xfail(strict=True, reason=(
         "closed chambers compress and expand isothermally (p dV/dt term of pam_gym/sim/dynamics.py): "
-        "a muscle with both valves shut reaches ~0.77 p_atm when its muscle shortens and ~1.16 "
-        "p_supply when it is stretched; the [p_atm, p_supply] band needs either a model change "
-        "(no sub-atmospheric bladder) or a wider documented allowance"))),
+        "a muscle with both valves shut falls below p_atm when it shortens and rises above p_supply "
+        "when it is stretched: 0.96 p_atm and 1.13 p_supply here, 0.62 p_atm and 1.22 p_supply in the "
+        "10 M-step soak; the [p_atm, p_supply] band needs either a model change (e.g. no "
+        "sub-atmospheric bladder) or a wider documented allowance"))),
     pytest.param("pressure", marks=pytest.mark.xfail(strict=True, reason=(
         "BUG pam_gym/envs/core.py PamArmCore.command: pressure commands are clamped to the base "
         "p_atm + max_gauge_pa, not to each arm's randomised supply (supply_gauge_pa factor 0.9-1.0), "

@@ -8,8 +8,12 @@
   the random tasks and the realism options (randomisation, sensor noise, valve dead time, latency).
 - SAME_STEP autoreset: ``infos["final_obs"]`` / ``infos["_final_obs"]``.
 - check_env-style checks of spaces, dtypes, shapes, seeding and errors.
-- Serial and parallel kernels give bit-identical episodes.
+- Serial and parallel kernels give bit-identical episodes, and (in a fresh process) the serial build runs
+  no threads while the parallel build does.
 - The state of 4096 arms and the env's buffers fit in 50 MB.
+
+Besides observations, rewards and end flags, the equality tests compare the per-sub-env infos that both
+kinds of env report (errors, pressures, air, valve switches, contact, time, raw reward terms).
 """
 
 from __future__ import annotations
@@ -214,11 +218,6 @@ def test_same_step_autoreset(control):
     venv.close()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bug in pam_gym/envs/vector.py step() (same_step branch): infos are computed before the reset, so "
-    "a reset sub-env's infos describe the finished episode and there is no infos['final_info']; "
-    "Gymnasium's SAME_STEP (SyncVectorEnv) returns the reset infos and puts the last step's infos in "
-    "infos['final_info'] (mask infos['_final_info']). Remove this marker once fixed."))
 def test_same_step_infos_follow_gymnasium():
     venv = PamArmVectorEnv(num_envs=2, autoreset_mode="same_step")
     venv.reset(seed=0)
@@ -396,12 +395,6 @@ _THREADING_PROBE = textwrap.dedent("""
 """)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bug in pam_gym/sim/integrator.py (step_serial = kernel(_step_batch); step_parallel = "
-    "parallel_kernel(_step_batch)): both dispatchers wrap one Python function, so with cache=True they "
-    "share one numba cache entry (integrator._step_batch-<line>.py311.nbi, keyed by signature, not by "
-    "the parallel option): whichever build is saved first is what both run, and the 'parallel' kernel "
-    "runs serially (or the serial one threaded). Remove this marker once fixed."))
 def test_serial_build_is_serial_and_parallel_build_is_threaded():
     """In a fresh process: the serial build starts no threads, the parallel build does."""
     out = subprocess.run([sys.executable, "-c", _THREADING_PROBE], capture_output=True, text=True,
@@ -443,9 +436,13 @@ def _array_bytes(*objs) -> int:
 
 @pytest.mark.parametrize("env_id", ["PamArm-v0", "PamArmRandom-v0"])
 def test_memory_of_4096_arms(env_id):
+    """Default settings (sensor noise would add a (N, steps + 1, 8) float32 table)."""
     venv = gym.make_vec(env_id, num_envs=4096)
     venv.reset(seed=0)
-    venv.step(np.zeros((4096, 8), dtype=np.int8))
+    if env_id == "PamArm-v0":  # the buffers are allocated up front: stepping adds none
+        before = _array_bytes(venv, venv._core, venv._core.batch)
+        venv.step(np.zeros((4096, 8), dtype=np.int8))
+        assert _array_bytes(venv, venv._core, venv._core.batch) == before
     total = _array_bytes(venv, venv._core, venv._core.batch)
     assert total < 50e6, f"{total / 1e6:.1f} MB"
-    assert venv._core.batch.state.nbytes > 0 and total >= venv._core.batch.state.nbytes
+    assert total >= venv._core.batch.state.nbytes + venv._core.batch.params.nbytes

@@ -47,11 +47,14 @@ class PamArmCore:
         self.q_des = np.zeros((n, horizon, 2))
         self.w_des = np.zeros((n, horizon, 2))
         self.trajectories = [None] * n
+        self._last_traj = None  # the last trajectory sampled on the grid, and its samples
+        self._last_grid = None
         self.arm_params: list[PamArmParams] = [base] * n
         self.noise_scale = np.array([c.angle_noise_rad] * 2 + [c.rate_noise_rad_s] * 2
                                     + [c.pressure_noise_pa] * 4)
         self._noisy = bool(self.noise_scale.any())
-        self.noise = np.zeros((n, self.episode_steps + 1 if self._noisy else 1, N_NOISE))
+        # float32 halves the table (4096 arms x 200 steps x 8 normals = 26 MB).
+        self.noise = np.zeros((n, self.episode_steps + 1 if self._noisy else 1, N_NOISE), dtype=np.float32)
         self.t = np.zeros(n, dtype=np.int64)
         # Delay line of commands: latency in whole steps plus the whole-step part of the dead time.
         dead_steps, frac_s = divmod(c.valve_dead_time_s, self.control_period_s)
@@ -90,12 +93,15 @@ class PamArmCore:
         """Start a new episode on arm i, drawing everything random from ``rng`` in a fixed order."""
         traj = self.task.sample(rng)
         self.trajectories[i] = traj
-        self.q_des[i], self.w_des[i] = traj.joint(self._grid_s)
+        if traj != self._last_traj:  # deterministic tasks give equal trajectories: sample the grid once
+            self._last_traj = traj
+            self._last_grid = traj.joint(self._grid_s)
+        self.q_des[i], self.w_des[i] = self._last_grid
         if self.config.randomize:
             self.arm_params[i] = self._draw_params(rng)
             self.batch.params[i] = pack(self.arm_params[i])
         if self._noisy:
-            self.noise[i] = rng.standard_normal(self.noise[i].shape)
+            self.noise[i] = rng.standard_normal(self.noise[i].shape, dtype=np.float32)
         q0 = self.q_des[i, 0]
         p_co = self._p_atm + self.config.co_contraction_bar * BAR_PA
         pressures = holding_pressures(self.batch.params[i], q0, p_co, p_co)

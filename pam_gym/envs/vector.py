@@ -10,7 +10,8 @@ autoreset in one of Gymnasium's modes (``autoreset_mode``):
   observation of the new episode, with reward 0 and terminated = truncated = False, and ignores that
   step's action for the sub-env.
 - "same_step": the last step of an episode already returns the new episode's first observation; the
-  last observation is in ``infos["final_obs"]`` (object array, set where ``infos["_final_obs"]``).
+  last observation is in ``infos["final_obs"]`` (object array, set where ``infos["_final_obs"]``) and
+  the last step's infos in ``infos["final_info"]`` (mask ``infos["_final_info"]``).
   This is the convention of Stable-Baselines3 (see ``baselines.sb3_vec_env``).
 """
 
@@ -88,7 +89,7 @@ class PamArmVectorEnv(VectorEnv):
         self._elapsed[:] = 0
         self._autoreset[:] = False
         self._needs_reset = False
-        return self._core.obs.copy(), self._infos()
+        return self._core.obs.copy(), self.current_infos()
 
     def _seed_list(self, seed) -> list[int | None]:
         if seed is None:
@@ -121,19 +122,23 @@ class PamArmVectorEnv(VectorEnv):
         truncated = self._elapsed >= self.max_episode_steps
         if self.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP:
             self._autoreset = truncated.copy()
-            return core.obs.copy(), rewards, self._false.copy(), truncated, self._infos()
-        infos = self._infos()
-        if truncated.any():
-            final_obs = np.full(self.num_envs, None, dtype=object)
-            for i in np.flatnonzero(truncated):
-                final_obs[i] = core.obs[i].copy()
-                core.reset_arm(i, self._rngs[i])
-            self._elapsed[truncated] = 0
-            core.observe()  # first observations of the new episodes; the others are unchanged
-            infos["final_obs"], infos["_final_obs"] = final_obs, truncated.copy()
+            return core.obs.copy(), rewards, self._false.copy(), truncated, self.current_infos()
+        if not truncated.any():
+            return core.obs.copy(), rewards, self._false.copy(), truncated, self.current_infos()
+        final_infos = self.current_infos()
+        final_obs = np.full(self.num_envs, None, dtype=object)
+        for i in np.flatnonzero(truncated):
+            final_obs[i] = core.obs[i].copy()
+            core.reset_arm(i, self._rngs[i])
+        self._elapsed[truncated] = 0
+        core.observe()  # first observations of the new episodes; the others are unchanged
+        infos = self.current_infos()
+        infos["final_obs"], infos["_final_obs"] = final_obs, truncated.copy()
+        infos["final_info"], infos["_final_info"] = final_infos, truncated.copy()
         return core.obs.copy(), rewards, self._false.copy(), truncated, infos
 
-    def _infos(self) -> dict:
+    def current_infos(self) -> dict:
+        """Per-sub-env diagnostics as arrays with leading N (the infos of reset and step)."""
         core = self._core
         x = core.batch.state
         return {

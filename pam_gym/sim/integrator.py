@@ -5,15 +5,16 @@ constant inside a substep, so the right-hand side is smooth there (DESIGN 3.5). 
 at substep ``switch[i]`` of arm i (0 = at once): substeps before it still use ``u_old[i]``. That is how
 a valve dead time shorter than a control period is modelled.
 
-Both builds compile the same Python function; ``step_parallel`` spreads arms over the cores with prange,
-and every arm's arithmetic is identical in both, so their results are bit-identical.
+``step_serial`` and ``step_parallel`` run the same per-arm code (:func:`advance_arm`, inlined);
+``step_parallel`` spreads arms over the cores with prange. Every arm's arithmetic is identical in both,
+so their results are bit-identical.
 """
 
 from __future__ import annotations
 
 from numba import prange
 
-from .jit import kernel, parallel_kernel
+from .jit import inline, kernel, parallel_kernel
 
 from .dynamics import MODE_PRESSURE, N_STATE, X_AIR, X_P, rhs
 from .muscle import geometry, length
@@ -48,7 +49,22 @@ def rk4_substep(x, u, mode, P, dt, k1, k2, k3, k4, xt):
         x[j] += dt / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
 
 
-def _step_batch(x, u_old, u_new, switch, active, P, mode, dt, n_sub, scratch):
+@inline
+def advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch):
+    """Advance arm i by n_sub RK4 substeps of dt [s] (see :func:`step_serial` for the arguments)."""
+    w = scratch[i]
+    xi = x[i]
+    pi = P[i]
+    ideal = mode == MODE_PRESSURE and pi[I_TAU_P] <= 0.0
+    for s in range(n_sub):
+        u = u_old[i] if s < switch[i] else u_new[i]
+        if ideal and (s == 0 or s == switch[i]):
+            _apply_pressure_command(xi, u, pi)
+        rk4_substep(xi, u, mode, pi, dt, w[0], w[1], w[2], w[3], w[4])
+
+
+@kernel
+def step_serial(x, u_old, u_new, switch, active, P, mode, dt, n_sub, scratch):
     """Advance the active arms by n_sub RK4 substeps of dt [s]; the others keep their state.
 
     x: (N, N_STATE) float64, updated in place. u_old, u_new: (N, N_INPUT) float64 inputs before and from
@@ -57,20 +73,18 @@ def _step_batch(x, u_old, u_new, switch, active, P, mode, dt, n_sub, scratch):
     mode: MODE_VALVES or MODE_PRESSURE. scratch: (N, 5, N_STATE) float64 work space (no allocation in
     the loop, which would serialise the threads on the allocator).
     """
-    n = x.shape[0]
-    for i in prange(n):
-        if not active[i]:
-            continue
-        w = scratch[i]
-        xi = x[i]
-        pi = P[i]
-        ideal = mode == MODE_PRESSURE and pi[I_TAU_P] <= 0.0
-        for s in range(n_sub):
-            u = u_old[i] if s < switch[i] else u_new[i]
-            if ideal and (s == 0 or s == switch[i]):
-                _apply_pressure_command(xi, u, pi)
-            rk4_substep(xi, u, mode, pi, dt, w[0], w[1], w[2], w[3], w[4])
+    for i in range(x.shape[0]):
+        if active[i]:
+            advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)
 
 
-step_serial = kernel(_step_batch)
-step_parallel = parallel_kernel(_step_batch)
+@parallel_kernel
+def step_parallel(x, u_old, u_new, switch, active, P, mode, dt, n_sub, scratch):
+    """:func:`step_serial` with the arms spread over the cores (numba prange).
+
+    A separate function, not a second build of the same one: numba's cache keys entries by function,
+    so two builds of one function would overwrite each other's cached machine code.
+    """
+    for i in prange(x.shape[0]):
+        if active[i]:
+            advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)

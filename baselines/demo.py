@@ -1,0 +1,104 @@
+"""The paper's task with every reference controller: metrics, figures and a table beside the paper's numbers.
+
+    python -m baselines.demo [--out results/paper] [--no-plots]      (make demo)
+
+Evaluates on paper_line (deterministic, one episode each; ``baselines.evaluate``): the paper's fuzzy
+controllers fuzzy-valve (case 1) and fuzzy-pressure (case 2), their tuned versions, and pid and
+fuzzy-pid in both control modes. Each run writes ``<out>/<label>/metrics.json`` and the figures
+(``baselines.plots``); the table goes to stdout and ``<out>/table.md``.
+
+``markdown_table(rows)`` takes any list of ``(label, metrics)`` (``metrics`` as returned by
+``baselines.evaluate.evaluate``, or ``PAPER_ROWS``' dicts with only the paper's max errors), so more
+agents, e.g. trained policies, can be appended by ``baselines.compare``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from baselines.evaluate import evaluate
+
+#: Max joint tracking errors the paper reports for the straight line (section 5), [joint 1, joint 2] deg.
+PAPER_MAX_ERROR_DEG = {"valves": (8e-4, 4.5e-3), "pressure": (8e-4, 2.5e-4)}
+PAPER_ROWS = {
+    "valves": ("paper, case 1 (valves)", {"control": "valves", "joint_error_max_deg": list(PAPER_MAX_ERROR_DEG["valves"])}),
+    "pressure": ("paper, case 2 (pressure)",
+                 {"control": "pressure", "joint_error_max_deg": list(PAPER_MAX_ERROR_DEG["pressure"])}),
+}
+#: (label, agent, control) of the demo runs, in table order.
+DEMO_RUNS = (
+    ("fuzzy-valve", "fuzzy-valve", "valves"),
+    ("fuzzy-valve-tuned", "fuzzy-valve-tuned", "valves"),
+    ("pid-valves", "pid", "valves"),
+    ("fuzzy-pid-valves", "fuzzy-pid", "valves"),
+    ("fuzzy-pressure", "fuzzy-pressure", "pressure"),
+    ("fuzzy-pressure-tuned", "fuzzy-pressure-tuned", "pressure"),
+    ("pid-pressure", "pid", "pressure"),
+    ("fuzzy-pid-pressure", "fuzzy-pid", "pressure"),
+)
+COLUMNS = ("agent", "control", "max e1 [deg]", "max e2 [deg]", "RMS e1 [deg]", "RMS e2 [deg]", "max EE [mm]",
+           "RMS EE [mm]", "air [NL]", "switches", "return")
+
+
+def _fmt(value, digits: int = 3) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float) and (abs(value) >= 1e4 or 0 < abs(value) < 1e-2):
+        return f"{value:.{digits - 1}e}"
+    return f"{value:.{digits}g}" if isinstance(value, float) else str(value)
+
+
+def table_row(label: str, metrics: dict) -> list[str]:
+    """One table row of ``metrics`` (missing entries print as '-')."""
+    g = metrics.get
+    e_max = g("joint_error_max_deg") or (None, None)
+    e_rms = g("joint_error_rms_deg") or (None, None)
+    switches = g("valve_switches") if g("control") == "valves" else None
+    return [label, g("control", "-"), _fmt(e_max[0]), _fmt(e_max[1]), _fmt(e_rms[0]), _fmt(e_rms[1]),
+            _fmt(g("ee_error_max_mm")), _fmt(g("ee_error_rms_mm")), _fmt(g("air_used_nl")),
+            _fmt(None if switches is None else float(switches)), _fmt(g("return"), 4)]
+
+
+def markdown_table(rows: list[tuple[str, dict]]) -> str:
+    """A markdown table of (label, metrics) rows; append rows for more agents."""
+    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    lines += ["| " + " | ".join(table_row(label, m)) + " |" for label, m in rows]
+    return "\n".join(lines)
+
+
+def demo_rows(results: dict[str, dict]) -> list[tuple[str, dict]]:
+    """Paper rows followed by our runs of the same control mode, valves first."""
+    rows = []
+    for control in ("valves", "pressure"):
+        rows.append(PAPER_ROWS[control])
+        rows += [(label, results[label]) for label, _, c in DEMO_RUNS if c == control and label in results]
+    return rows
+
+
+def main(argv: list[str] | None = None) -> dict[str, dict]:
+    p = argparse.ArgumentParser(prog="python -m baselines.demo", description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", default="results/paper", help="folder of the runs (one sub-folder per agent)")
+    p.add_argument("--no-plots", action="store_true")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    started = time.perf_counter()
+    results = {}
+    for label, agent, control in DEMO_RUNS:
+        try:
+            results[label] = evaluate(agent, control=control, task="paper_line", episodes=1, seed=0,
+                                      out=out / label, plots=not args.no_plots, label=label)
+        except FileNotFoundError as exc:  # a tuned YAML not created yet
+            print(f"skipped {label}: {exc}")
+    table = markdown_table(demo_rows(results))
+    (out / "table.md").write_text(
+        "Paper line (eq. 11), one 1 s episode at 100 Hz; max / RMS over the 100 control steps.\n\n" + table + "\n")
+    print(table)
+    print(f"\nfigures and metrics in {out}/<agent>/, table in {out / 'table.md'} "
+          f"({time.perf_counter() - started:.0f} s)")
+    return results
+
+
+if __name__ == "__main__":
+    main()

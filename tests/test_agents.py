@@ -1,0 +1,262 @@
+"""Reference agents (agents/): sign conventions on hand-made observations, tracking on the paper line,
+determinism, batch == single, PID state, tuned YAMLs and the SB3 loader."""
+
+from __future__ import annotations
+
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import agents
+import pam_gym  # noqa: F401  (registers the envs)
+from agents.fuzzy_agents import load_tuned
+from baselines.evaluate import make_env, run_episodes
+from pam_gym.envs import observation as ob
+
+OBS_DIM = ob.obs_size(2)
+IN_A, OUT_A, IN_B, OUT_B, IN_C, OUT_C, IN_D, OUT_D = range(8)
+
+#: (agent, control) of every reference agent.
+REFERENCE = [("fuzzy-valve", "valves"), ("fuzzy-valve-tuned", "valves"), ("pid", "valves"),
+             ("fuzzy-pid", "valves"), ("fuzzy-pressure", "pressure"), ("fuzzy-pressure-tuned", "pressure"),
+             ("pid", "pressure"), ("fuzzy-pid", "pressure")]
+#: Bounds [joint 1, joint 2] on the paper line, deg: max |e| and RMS, about 1.5x what the agents reach
+#: (docs/reproducing_the_paper.md has the exact numbers).
+BOUNDS_DEG = {
+    ("fuzzy-valve", "valves"): ((3.5, 4.0), (2.0, 1.6)),
+    ("fuzzy-valve-tuned", "valves"): ((3.5, 4.0), (2.0, 1.6)),
+    ("pid", "valves"): ((3.5, 4.0), (2.0, 1.6)),
+    ("fuzzy-pid", "valves"): ((3.5, 4.0), (2.0, 1.6)),
+    ("fuzzy-pressure", "pressure"): ((0.05, 0.15), (0.02, 0.1)),
+    ("fuzzy-pressure-tuned", "pressure"): ((0.05, 0.15), (0.02, 0.1)),
+    ("pid", "pressure"): ((0.5, 0.8), (0.2, 0.5)),
+    ("fuzzy-pid", "pressure"): ((0.5, 0.8), (0.2, 0.5)),
+}
+
+
+def spaces_for(control: str):
+    return (gym.spaces.Box(-ob.OBS_BOUND, ob.OBS_BOUND, (OBS_DIM,), np.float32),
+            gym.spaces.MultiBinary(8) if control == "valves" else gym.spaces.Box(-1.0, 1.0, (2,), np.float32))
+
+
+def hand_obs(e=(0.0, 0.0), e_dot=(0.0, 0.0), time_left=0.5) -> np.ndarray:
+    """An observation with tracking errors e [rad] and error rates e_dot [rad/s] (arm at rest)."""
+    obs = np.zeros(OBS_DIM, dtype=np.float32)
+    obs[ob.ERRORS] = np.asarray(e) / ob.ERROR_SCALE_RAD
+    obs[ob.DESIRED_RATES] = np.asarray(e_dot) / ob.OMEGA_SCALE_RAD_S  # omega = 0: e_dot = omega_d
+    obs[-1] = time_left
+    return obs
+
+
+# ---- sign conventions on hand-made observations -------------------------------------------------------
+# (agent, control, e, e_dot, valve bits that must be 1, bits that must be 0)
+VALVE_CASES = [
+    ("fuzzy-valve", (0.0, 0.01), (0.0, 0.0), [IN_A], [OUT_A, IN_B, OUT_B, IN_C, OUT_C]),  # e2 PB: fill A
+    ("fuzzy-valve", (0.0, -0.01), (0.0, -2.0), [OUT_A], [IN_A, IN_B, OUT_B, IN_C, OUT_C]),  # e2 NB, e2_dot NB
+    ("fuzzy-valve", (0.01, 0.0), (0.0, 0.0), [OUT_D], [IN_D, IN_B, OUT_B, IN_C, OUT_C]),  # e1 PB: exhaust D
+    ("fuzzy-valve", (-0.01, 0.0), (-2.0, 0.0), [IN_D], [OUT_D, IN_B, OUT_B, IN_C, OUT_C]),  # e1 NB, NB: fill D
+    ("fuzzy-valve", (0.0, 0.0), (0.0, 0.0), [], list(range(8))),  # Z, Z: all closed
+    ("pid", (0.0, 0.1), (0.0, 0.0), [IN_A], [OUT_A, IN_D, OUT_D]),
+    ("pid", (0.0, -0.1), (0.0, 0.0), [OUT_A], [IN_A, IN_D, OUT_D]),
+    ("pid", (0.1, 0.0), (0.0, 0.0), [OUT_D], [IN_D, IN_A, OUT_A]),
+    ("pid", (-0.1, 0.0), (0.0, 0.0), [IN_D], [OUT_D, IN_A, OUT_A]),
+    ("pid", (0.0, 0.0), (0.0, 0.0), [], list(range(8))),
+    ("fuzzy-pid", (0.1, 0.1), (0.0, 0.0), [IN_A, OUT_D], [OUT_A, IN_D]),
+    ("fuzzy-pid", (-0.1, -0.1), (0.0, 0.0), [OUT_A, IN_D], [IN_A, OUT_D]),
+]
+
+
+@pytest.mark.parametrize("name, e, e_dot, on, off", VALVE_CASES)
+def test_valve_agents_open_the_right_valves(name, e, e_dot, on, off):
+    bits = agents.make(name, spaces_for("valves")).act(hand_obs(e, e_dot))
+    assert bits.shape == (8,) and bits.dtype == np.int8
+    assert all(bits[i] == 1 for i in on), bits
+    assert all(bits[i] == 0 for i in off), bits
+
+
+def test_pid_antagonist_drives_b_and_c():
+    agent = agents.make("pid", spaces_for("valves"), antagonist=True)
+    assert agent.act(hand_obs((0.1, 0.1))).tolist() == [1, 0, 0, 1, 1, 0, 0, 1]  # fill A, C; exhaust B, D
+    agent.reset()
+    assert agent.act(hand_obs((-0.1, -0.1))).tolist() == [0, 1, 1, 0, 0, 1, 1, 0]
+
+
+# (agent, e, e_dot, sign of dp1, sign of dp2): raising theta1 needs dp1 < 0, raising theta2 dp2 > 0.
+PRESSURE_CASES = [(name, e, s1, s2) for name in ("fuzzy-pressure", "fuzzy-pressure-tuned", "pid", "fuzzy-pid")
+                  for e, s1, s2 in [((0.01, 0.0), -1, 0), ((0.0, 0.01), 0, 1), ((-0.01, 0.0), 1, 0),
+                                    ((0.0, -0.01), 0, -1), ((0.01, 0.01), -1, 1), ((0.0, 0.0), 0, 0)]]
+
+
+@pytest.mark.parametrize("name, e, sign1, sign2", PRESSURE_CASES)
+def test_pressure_agents_sign_conventions(name, e, sign1, sign2):
+    dp = agents.make(name, spaces_for("pressure")).act(hand_obs(e))
+    assert dp.shape == (2,) and dp.dtype == np.float32
+    assert np.all(np.abs(dp) <= 1.0)
+    for value, sign in zip(dp, (sign1, sign2)):
+        assert (np.sign(value) == sign) if sign else abs(value) < 1e-9, dp
+
+
+def test_agents_check_the_control_mode_and_parameters():
+    with pytest.raises(ValueError, match="control='valves'"):
+        agents.make("fuzzy-valve", spaces_for("pressure"))
+    with pytest.raises(ValueError, match="control='pressure'"):
+        agents.make("fuzzy-pressure", spaces_for("valves"))
+    with pytest.raises(ValueError, match="e_range"):
+        agents.make("fuzzy-valve", spaces_for("valves"), e_range=-1.0)
+    with pytest.raises(ValueError, match="valves.? only"):
+        agents.make("pid", spaces_for("pressure"), hysteresis=0.5)
+    with pytest.raises(ValueError, match="unknown agent"):
+        agents.make("nope", spaces_for("valves"))
+    with pytest.raises(ValueError, match="shape"):
+        agents.make("pid", spaces_for("valves")).act(np.zeros(OBS_DIM + 1))
+
+
+def test_registry_names():
+    assert set(agents.names()) >= {"fuzzy-valve", "fuzzy-pressure", "fuzzy-valve-tuned", "fuzzy-pressure-tuned",
+                                   "pid", "fuzzy-pid", "sb3"}
+
+
+def test_tuned_agents_load_their_yaml_and_take_overrides():
+    for name, control in (("fuzzy-valve-tuned", "valves"), ("fuzzy-pressure-tuned", "pressure")):
+        params = load_tuned(name)
+        agent = agents.make(name, spaces_for(control))
+        for key, value in params.items():
+            assert np.allclose(agent.params[key], value), key
+        assert agents.make(name, spaces_for(control), e_range=0.123).params["e_range"] == 0.123
+
+
+# ---- the paper line: limits, bounded error, determinism --------------------------------------------------
+_ROLLOUTS: dict = {}
+
+
+def paper_rollout(name: str, control: str) -> dict:
+    """run_episodes of one paper-line episode (cached per agent and mode)."""
+    if (name, control) not in _ROLLOUTS:
+        env, _ = make_env(control, "paper_line", None, 1)
+        agent = agents.make(name, env)
+        _ROLLOUTS[name, control] = run_episodes(agent, env, seed=0)
+        env.close()
+    return _ROLLOUTS[name, control]
+
+
+@pytest.mark.parametrize("name, control", REFERENCE)
+def test_paper_line_tracking_is_bounded_and_inside_the_limits(name, control):
+    rec = paper_rollout(name, control)
+    assert not rec["contact"].any()
+    err = np.degrees(rec["error"][1:, 0])  # (T, 2)
+    actual = np.degrees(rec["desired"][:, 0] - rec["error"][:, 0])
+    assert np.all(actual >= np.degrees(ob.THETA_MIN_RAD)) and np.all(actual <= np.degrees(ob.THETA_MAX_RAD))
+    (max1, max2), (rms1, rms2) = BOUNDS_DEG[name, control]
+    peak = np.abs(err).max(axis=0)
+    rms = np.sqrt((err**2).mean(axis=0))
+    assert peak[0] < max1 and peak[1] < max2, peak
+    assert rms[0] < rms1 and rms[1] < rms2, rms
+
+
+@pytest.mark.parametrize("name, control", REFERENCE)
+def test_paper_line_is_deterministic(name, control):
+    first = paper_rollout(name, control)
+    env, _ = make_env(control, "paper_line", None, 1)
+    again = run_episodes(agents.make(name, env), env, seed=0)
+    env.close()
+    for key in ("error", "pressures", "actions", "rewards"):
+        np.testing.assert_array_equal(first[key], again[key])
+
+
+# ---- batch == stacked singles ----------------------------------------------------------------------------
+def observation_batches(control: str, n: int = 6, steps: int = 3) -> list[np.ndarray]:
+    """``steps`` consecutive observation batches (n, obs_dim) of a random_smooth rollout with random actions."""
+    env, _ = make_env(control, "random_smooth", "train", n)
+    rng = np.random.default_rng(1)
+    obs, _ = env.reset(seed=5)
+    out = [obs]
+    for _ in range(steps + 10):
+        obs, *_ = env.step(env.action_space.sample() if control == "pressure" else rng.integers(0, 2, (n, 8)))
+        out.append(obs)
+    env.close()
+    return out[-steps:]
+
+
+@pytest.mark.parametrize("name, control", REFERENCE)
+def test_batch_act_equals_single_acts(name, control):
+    batches = observation_batches(control)
+    n = batches[0].shape[0]
+    batch_agent = agents.make(name, spaces_for(control))
+    singles = [agents.make(name, spaces_for(control)) for _ in range(n)]
+    for obs in batches:  # several steps, so that the PID state is compared too
+        batch = batch_agent.act(obs)
+        stacked = np.stack([agent.act(row) for agent, row in zip(singles, obs)])
+        assert batch.dtype == stacked.dtype and batch.shape == stacked.shape == (n, 8 if control == "valves" else 2)
+        np.testing.assert_array_equal(batch, stacked)
+
+
+# ---- PID state ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("name", ["pid", "fuzzy-pid"])
+def test_pid_reset_clears_the_integrator(name):
+    params = dict(kp=0.0, kd=0.0, ki=50.0, i_max=10.0)
+    agent = agents.make(name, spaces_for("pressure"), **params)
+    for _ in range(5):
+        wound = agent.act(hand_obs((0.0, 0.002)))
+    assert wound[1] > 0.0 and wound[0] == 0.0
+    agent.reset()
+    assert agent.act(hand_obs((0.0, 0.0))).tolist() == [0.0, 0.0]
+    # The first observation of an episode (time left = 1) clears it too, row by row.
+    for _ in range(5):
+        agent.act(hand_obs((0.0, 0.002)))
+    assert agent.act(hand_obs((0.0, 0.0), time_left=1.0)).tolist() == [0.0, 0.0]
+    with pytest.raises(ValueError, match="batch size changed"):
+        agent.act(np.stack([hand_obs(), hand_obs()]))
+
+
+def test_pid_anti_windup_bounds_the_integral_action():
+    agent = agents.make("pid", spaces_for("pressure"), kp=0.0, kd=0.0, ki=100.0, i_max=0.25)
+    for _ in range(200):
+        out = agent.act(hand_obs((0.0, 0.1)))
+    assert out[1] == pytest.approx(0.25)
+    # Wound up to the bound only: one step of the opposite error brings it straight back down.
+    assert agent.act(hand_obs((0.0, -0.1)))[1] == pytest.approx(0.25 - 100.0 * 0.1 * 0.01)
+
+
+def test_valve_relay_hysteresis():
+    agent = agents.make("pid", spaces_for("valves"), kp=10.0, kd=0.0, hysteresis=0.5)
+    on = lambda e2: agent.act(hand_obs((0.0, e2)))[IN_A]  # noqa: E731  (u = 10 e2, deadband 1)
+    assert [on(0.05), on(0.11), on(0.07), on(0.04), on(0.07)] == [0, 1, 1, 0, 0]
+
+
+# ---- SB3 loader --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("control", ["valves", "pressure"])
+def test_sb3_loader_round_trips_a_ppo_model(tmp_path, control):
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    env = gym.make("PamArm-v0", control=control)
+    model = PPO("MlpPolicy", env, n_steps=32, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(64)
+    model.save(tmp_path / "model.zip")
+    obs = np.stack(observation_batches(control, n=4, steps=2)).reshape(-1, OBS_DIM)
+    agent = agents.make("sb3", env, path=tmp_path / "model.zip", algo="ppo", deterministic=True)
+    expected = model.predict(obs, deterministic=True)[0]
+    np.testing.assert_array_equal(agent.act(obs), expected.astype(agent.act(obs).dtype))
+    # torch's matrix products may round a lone row differently from a batch: equal to float32 precision
+    np.testing.assert_allclose(agent.act(obs[0]), agent.act(obs)[0], rtol=1e-5, atol=1e-7)
+    assert agent.act(obs).dtype == (np.int8 if control == "valves" else np.float32)
+
+    venv = VecNormalize(DummyVecEnv([lambda: gym.make("PamArm-v0", control=control)]))
+    venv.reset()
+    for _ in range(20):
+        venv.step(np.array([venv.action_space.sample()]))
+    venv.save(tmp_path / "vecnormalize.pkl")
+    normed = agents.make("sb3", env, path=tmp_path / "model.zip", vecnormalize=tmp_path / "vecnormalize.pkl")
+    expected = model.predict(venv.normalize_obs(obs), deterministic=True)[0]
+    np.testing.assert_array_equal(normed.act(obs), expected.astype(normed.act(obs).dtype))
+    venv.close()
+    env.close()
+
+
+def test_sb3_loader_names_the_extra_when_sb3_is_missing(monkeypatch, tmp_path):
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)
+    with pytest.raises(ImportError, match=r"pam-gym\[sb3\]"):
+        agents.make("sb3", spaces_for("valves"), path=tmp_path / "missing.zip")
