@@ -41,16 +41,19 @@ from pam_gym.envs import observation as ob
 
 CONTROL_PERIOD_S = 0.01  # PamArm's default 100 Hz
 
-#: Default gains per control mode, [joint 1, joint 2]; found by differential evolution on paper_line and
-#: random_smooth training trajectories (docs/reproducing_the_paper.md).
+#: Default gains per control mode, [joint 1, joint 2], rounded from differential evolution on paper_line
+#: and 8 random_smooth training trajectories (``python -m baselines.tune_fuzzy --agent pid --control
+#: valves --fixed antagonist=true``, and ``--control pressure``; docs/reproducing_the_paper.md).
 PID_DEFAULTS: dict[str, dict[str, Any]] = {
-    "valves": {"kp": [30.0, 30.0], "ki": [0.0, 0.0], "kd": [5.0, 5.0], "kff": [0.0, 0.0], "i_max": 0.5,
-               "deadband": 1.0, "hysteresis": 0.0, "antagonist": False},
-    "pressure": {"kp": [5.0, 5.0], "ki": [0.0, 0.0], "kd": [1.0, 1.0], "kff": [0.0, 0.0], "i_max": 0.5},
+    "valves": {"kp": [2.4, 7.4], "ki": [200.0, 480.0], "kd": [5.4, 2.2], "kff": [1.1, 0.8], "i_max": 0.5,
+               "deadband": 1.0, "hysteresis": 0.035, "antagonist": True},
+    "pressure": {"kp": [0.06, 31.0], "ki": [2.0, 1000.0], "kd": [73.0, 6.4], "kff": [0.05, 0.034], "i_max": 0.5},
 }
 FUZZY_PID_DEFAULTS: dict[str, dict[str, Any]] = {
-    "valves": {**PID_DEFAULTS["valves"], "e_big": 0.02, "edot_big": 0.2, "kp_big": 2.0, "kd_big": 2.0},
-    "pressure": {**PID_DEFAULTS["pressure"], "e_big": 0.02, "edot_big": 0.2, "kp_big": 2.0, "kd_big": 2.0},
+    "valves": {**PID_DEFAULTS["valves"], "e_big": 0.02, "edot_big": 0.2, "kp_big": 1.0, "ki_big": 1.0,
+               "kd_big": 1.0},
+    "pressure": {**PID_DEFAULTS["pressure"], "e_big": 0.02, "edot_big": 0.2, "kp_big": 1.0, "ki_big": 1.0,
+                 "kd_big": 1.0},
 }
 
 # Relay state (-1, 0, +1) of each joint -> valve bits [in_A, out_A, in_B, out_B, in_C, out_C, in_D, out_D].
@@ -185,12 +188,13 @@ class PIDAgent(Agent):
 
 
 #: Fuzzy-PID rule base, [|e| set, |e_dot| set] with sets (Small, Big), each cell the factors
-#: (Kp, Ki, Kd) applied to the base gains; "kp_big" and "kd_big" are parameters, read at construction:
-#: small error and rate: the plain PID; small error, big rate (about to overshoot): more damping;
-#: big error: more proportional action and no integral action (no windup while far from the path).
+#: (Kp, Ki, Kd) applied to the base gains; "kp_big", "ki_big", "kd_big" are parameters, read at
+#: construction. Small error and rate: the plain PID; small error, big rate (about to overshoot): Kd
+#: times kd_big; big error: Kp times kp_big and Ki times ki_big (e.g. < 1: less windup far from the path).
+#: With all three factors 1 it is the plain PID.
 FUZZY_PID_RULES = (
     (("1", "1", "1"), ("1", "1", "kd_big")),
-    (("kp_big", "0", "1"), ("kp_big", "0", "1")),
+    (("kp_big", "ki_big", "1"), ("kp_big", "ki_big", "1")),
 )
 
 
@@ -206,23 +210,25 @@ class FuzzyPIDAgent(PIDAgent):
     Args:
         e_big: |e| [rad] at which the error is fully Big, > 0.
         edot_big: |e_dot| [rad/s] at which the rate is fully Big, > 0.
-        kp_big: Kp factor at a big error, > 0. kd_big: Kd factor at a small error and a big rate, > 0.
+        kp_big: Kp factor at a big error, > 0. ki_big: Ki factor at a big error, >= 0.
+        kd_big: Kd factor at a small error and a big rate, > 0.
         **pid: the gains and options of ``PIDAgent`` (None takes ``FUZZY_PID_DEFAULTS``).
     """
 
     _defaults = FUZZY_PID_DEFAULTS
 
     def __init__(self, observation_space: spaces.Space, action_space: spaces.Space, e_big: Any = None,
-                 edot_big: Any = None, kp_big: float | None = None, kd_big: float | None = None,
-                 **pid: Any) -> None:
+                 edot_big: Any = None, kp_big: float | None = None, ki_big: float | None = None,
+                 kd_big: float | None = None, **pid: Any) -> None:
         super().__init__(observation_space, action_space, **pid)
         d = self._defaults[self.control]
         pick = lambda v, k: d[k] if v is None else v  # noqa: E731
         self.e_big = _per_joint(pick(e_big, "e_big"), "e_big", positive=True)
         self.edot_big = _per_joint(pick(edot_big, "edot_big"), "edot_big", positive=True)
         self.kp_big = float(_per_joint(pick(kp_big, "kp_big"), "kp_big", positive=True)[0])
+        self.ki_big = float(_per_joint(pick(ki_big, "ki_big"), "ki_big")[0])
         self.kd_big = float(_per_joint(pick(kd_big, "kd_big"), "kd_big", positive=True)[0])
-        values = {"0": 0.0, "1": 1.0, "kp_big": self.kp_big, "kd_big": self.kd_big}
+        values = {"0": 0.0, "1": 1.0, "kp_big": self.kp_big, "ki_big": self.ki_big, "kd_big": self.kd_big}
         self.rule_factors = np.array(  # (3 gains, 2 |e| sets, 2 |e_dot| sets)
             [[[values[cell[k]] for cell in row] for row in FUZZY_PID_RULES] for k in range(3)])
         self._inv = 1.0 / np.concatenate((self.e_big, self.edot_big))
@@ -230,7 +236,7 @@ class FuzzyPIDAgent(PIDAgent):
     @property
     def params(self) -> dict:
         return {**super().params, "e_big": _listed(self.e_big), "edot_big": _listed(self.edot_big),
-                "kp_big": self.kp_big, "kd_big": self.kd_big}
+                "kp_big": self.kp_big, "ki_big": self.ki_big, "kd_big": self.kd_big}
 
     def _gains(self, e: np.ndarray, e_dot: np.ndarray):
         big_e = np.minimum(np.abs(e) * self._inv[:2], 1.0)  # (N, 2)

@@ -15,7 +15,10 @@ warnings and numpy floating-point errors), and after every step the script check
 - no NaN or inf in the observations, rewards or the simulator state;
 - every muscle pressure inside [p_atm, p_supply] of its own arm's parameters
   (``batch.params[:, I_P_ATM]``, ``batch.params[:, I_P_SUPPLY]``), up to ``PRESSURE_ALLOWANCE``
-  = 0.5 % (relative) for round-off and small isothermal compression;
+  = 0.5 % (relative) for round-off. In valve mode the upper bound is the physical one instead: a
+  muscle sealed at supply pressure and then stretched is compressed like any closed chamber, up to
+  ``COMPRESSION_BOUND`` x p_supply, the ratio of its largest to its smallest volume inside the joint
+  limits (isothermal, with the smallest randomised dead volume);
 - every joint angle inside the joint limits up to ``PENETRATION_BOUND_DEG`` of end-stop penetration.
   The end stops are stiff springs (2000 N m/rad with Hunt-Crossley damping), not hard limits, so a
   link that hits one at speed goes a little beyond, and the elbow whipping at 10-14 rad/s drives
@@ -46,6 +49,27 @@ ENV_ID = "PamArmRandom-v0"
 CONTROLS = ("valves", "pressure")
 #: Relative allowance of the pressure band [p_atm (1 - a), p_supply (1 + a)].
 PRESSURE_ALLOWANCE = 0.005
+
+
+def _compression_bound() -> float:
+    """V_max / V_min of a muscle over the joint range, with the smallest randomised dead volume."""
+    import dataclasses
+
+    from pam_gym.envs.config import DEFAULT_RANDOMIZATION
+    from pam_gym.sim import PamArmParams, pack
+    from pam_gym.sim.muscle import geometry, length
+
+    base = PamArmParams()
+    lo = DEFAULT_RANDOMIZATION["muscle.dead_volume_m3"][0]
+    P = pack(dataclasses.replace(base, muscle=dataclasses.replace(
+        base.muscle, dead_volume_m3=base.muscle.dead_volume_m3 * lo)))
+    th = np.radians(np.linspace(base.arm.theta_min_deg, base.arm.theta_max_deg, 201))
+    v = [geometry(length(i, t1, t2, P), P)[0] for i in range(4) for t1, t2 in th]
+    return max(v) / min(v)
+
+
+#: Largest pressure of a sealed, stretched muscle relative to the supply it was filled from.
+COMPRESSION_BOUND = _compression_bound()
 #: Bound on the end-stop penetration [deg] beyond the joint limits.
 PENETRATION_BOUND_DEG = 10.0
 #: Figures of one full default run (10 M steps, 4096 envs, seed 0, 228 s on 2 loaded cores), for reference.
@@ -149,6 +173,11 @@ def _where(k: int, index, state: np.ndarray, actions: np.ndarray) -> dict:
             "command": np.asarray(actions[i]).round(3).tolist()}
 
 
+def _upper(control: str, allowance: float) -> float:
+    """Upper pressure bound relative to p_supply: compression in valve mode, round-off otherwise."""
+    return COMPRESSION_BOUND * (1.0 + allowance) if control == "valves" else 1.0 + allowance
+
+
 def soak(steps: int = 10_000_000, num_envs: int = 4096, seed: int = 0,
          pressure_allowance: float = PRESSURE_ALLOWANCE, penetration_bound_deg: float = PENETRATION_BOUND_DEG,
          progress=None) -> dict:
@@ -172,8 +201,8 @@ def soak(steps: int = 10_000_000, num_envs: int = 4096, seed: int = 0,
         checks += [
             (control, "finite", t.nonfinite_steps == 0, t.nonfinite_steps, 0),
             (control, "pressure >= p_atm", t.p_lo >= 1.0 - pressure_allowance, t.p_lo, 1.0 - pressure_allowance),
-            (control, "pressure <= p_supply", t.p_hi <= 1.0 + pressure_allowance, t.p_hi,
-             1.0 + pressure_allowance),
+            (control, "pressure <= p_supply", t.p_hi <= _upper(control, pressure_allowance), t.p_hi,
+             _upper(control, pressure_allowance)),
             (control, "end-stop penetration", float(np.degrees(t.pen.max())) <= penetration_bound_deg,
              float(np.degrees(t.pen.max())), penetration_bound_deg),
         ]

@@ -6,8 +6,9 @@
 Searched: the membership ranges e_range [rad] and edot_range [rad/s] of ``fuzzy-valve`` (case 1), and
 also the output range dp_max [Pa per step] of ``fuzzy-pressure`` (case 2), per joint ([joint 1,
 joint 2]; ``--shared`` uses one value for both joints, as the paper's "the membership functions ...
-remain the same"), in log10 space within ``SEARCH_SPACES``. (``--agent pid`` / ``fuzzy-pid`` search the
-PID gains the same way; their results set the defaults in ``agents.pid``.)
+remain the same"), in log10 space within ``SEARCH_SPACES``. (``--agent pid`` searches the PID gains the
+same way, ``--agent fuzzy-pid`` the gain schedule on top of the PID defaults; their results set the
+defaults in ``agents.pid``.)
 
 Training data: paper_line (one episode) and K episodes of random_smooth with split "train" (env seeds
 0..K-1; their trajectory ids are >= 1000, disjoint from the test ids 0..999). Objective, lower is better:
@@ -63,12 +64,11 @@ SEARCH_SPACES: dict[tuple[str, str], tuple[Param, ...]] = {
     ("pid", "pressure"): (Param("kp", 1e-2, 1e3), Param("ki", 1e-2, 1e3), Param("kd", 1e-3, 1e2),
                           Param("kff", 1e-3, 1e2)),
 }
-SEARCH_SPACES[("fuzzy-pid", "valves")] = SEARCH_SPACES[("pid", "valves")] + (
-    Param("e_big", 1e-3, 0.2), Param("edot_big", 1e-2, 2.0), Param("kp_big", 0.25, 4.0, per_joint=False),
-    Param("kd_big", 0.25, 4.0, per_joint=False))
-SEARCH_SPACES[("fuzzy-pid", "pressure")] = SEARCH_SPACES[("pid", "pressure")] + (
-    Param("e_big", 1e-3, 0.2), Param("edot_big", 1e-2, 2.0), Param("kp_big", 0.25, 4.0, per_joint=False),
-    Param("kd_big", 0.25, 4.0, per_joint=False))
+# fuzzy-pid: the schedule only, on top of the PID defaults (the defaults, all factors 1, are the PID).
+_SCHEDULE = (Param("e_big", 1e-3, 0.3), Param("edot_big", 1e-2, 3.0), Param("kp_big", 0.1, 10.0, per_joint=False),
+             Param("ki_big", 0.0, 2.0, "lin", False), Param("kd_big", 0.1, 10.0, per_joint=False))
+SEARCH_SPACES[("fuzzy-pid", "valves")] = _SCHEDULE
+SEARCH_SPACES[("fuzzy-pid", "pressure")] = _SCHEDULE
 DEFAULTS = {("fuzzy-valve", "valves"): VALVE_DEFAULTS, ("fuzzy-pressure", "pressure"): PRESSURE_DEFAULTS,
             ("pid", "valves"): PID_DEFAULTS["valves"], ("pid", "pressure"): PID_DEFAULTS["pressure"],
             ("fuzzy-pid", "valves"): FUZZY_PID_DEFAULTS["valves"],

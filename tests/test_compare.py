@@ -85,8 +85,9 @@ def test_compare_writes_table_and_plots(models_dir, tmp_path):
     payload = compare.main(["--agents", *names, "--episodes", "3", "--models", str(models_dir), "--out", str(out)])
     table = (out / "table.md").read_text()
     assert "python -m baselines.compare --agents fuzzy-valve" in table
+    controls = {"fuzzy-valve": "valves", "pid-pressure": "pressure", "ppo-valves": "valves", "sac-pressure": "pressure"}
     for n in names:
-        assert table.count(f"| {n} |") == 2  # one row per target
+        assert table.count(f"| {n} | {controls[n]} |") == 2  # one row per target
     assert "RMS joint error [deg]" in table and "air [NL]" in table and "valve switches" in table
     assert "valves, ppo-valves: goal" in table  # checked against fuzzy-valve
     assert "| ppo-valves | ppo | PamArmRandom-v0 |" in table

@@ -326,11 +326,6 @@ def test_finite_out_of_range_pressure_actions_act_as_clipped(actions, dtype):
         assert np.array_equal(i1["pressures"], i2["pressures"])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG pam_gym/envs/core.py PamArmCore.command: pressure commands are clamped to the base "
-    "p_atm + max_gauge_pa for every arm, not to the arm's own (randomised) supply; with "
-    "supply_gauge_pa at 0.9 x 3.5 bar (the low end of DEFAULT_RANDOMIZATION) the pressures reach "
-    "1.084 p_supply"))
 def test_pressure_commands_stay_below_the_arms_own_supply():
     params = apply_factors({"pneumatic.supply_gauge_pa": 0.9})
     env = gym.make("PamArm-v0", control="pressure", params=params)

@@ -4,6 +4,8 @@ pressure commands, warnings as errors. ``make soak`` runs the full 10 M steps.
 """
 
 import json
+import os
+import time
 
 import pytest
 
@@ -12,9 +14,29 @@ from baselines import soak as soak_mod
 STEPS, NUM_ENVS = 100_000, 200
 
 
-@pytest.fixture(scope="module")
-def report():
-    return soak_mod.soak(steps=STEPS, num_envs=NUM_ENVS, seed=1)
+@pytest.fixture(scope="session")
+def report(tmp_path_factory):
+    """The short soak's report, computed once per test session even under pytest-xdist: the first
+    worker to take the lock runs it and shares the JSON; the others wait for it (or, if it never
+    comes, run it themselves)."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return soak_mod.soak(steps=STEPS, num_envs=NUM_ENVS, seed=1)
+    shared = tmp_path_factory.getbasetemp().parent
+    result, lock = shared / "soak_short.json", shared / "soak_short.lock"
+    try:
+        os.close(os.open(lock, os.O_CREAT | os.O_EXCL))
+    except FileExistsError:
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline:
+            if result.exists():
+                return json.loads(result.read_text())
+            time.sleep(0.1)
+        return soak_mod.soak(steps=STEPS, num_envs=NUM_ENVS, seed=1)
+    r = soak_mod.soak(steps=STEPS, num_envs=NUM_ENVS, seed=1)
+    tmp = result.with_name(result.name + ".tmp")
+    tmp.write_text(json.dumps(r))
+    tmp.replace(result)
+    return r
 
 
 def _check(report, control, name):
@@ -42,18 +64,7 @@ def test_end_stop_penetration_within_the_documented_bound(report, control):
     assert check["ok"], (check, report["controls"][control]["worst"])
 
 
-@pytest.mark.parametrize("control", [
-    pytest.param("valves", marks=pytest.mark.xfail(strict=True, reason=(
-        "closed chambers compress and expand isothermally (p dV/dt term of pam_gym/sim/dynamics.py): "
-        "a muscle with both valves shut falls below p_atm when it shortens and rises above p_supply "
-        "when it is stretched: 0.96 p_atm and 1.13 p_supply here, 0.62 p_atm and 1.22 p_supply in the "
-        "10 M-step soak; the [p_atm, p_supply] band needs either a model change (e.g. no "
-        "sub-atmospheric bladder) or a wider documented allowance"))),
-    pytest.param("pressure", marks=pytest.mark.xfail(strict=True, reason=(
-        "BUG pam_gym/envs/core.py PamArmCore.command: pressure commands are clamped to the base "
-        "p_atm + max_gauge_pa, not to each arm's randomised supply (supply_gauge_pa factor 0.9-1.0), "
-        "so pressures reach 1.084 p_supply"))),
-])
+@pytest.mark.parametrize("control", soak_mod.CONTROLS)
 def test_pressures_within_atmosphere_and_supply(report, control):
     for name in ("pressure >= p_atm", "pressure <= p_supply"):
         check = _check(report, control, name)

@@ -51,7 +51,8 @@ def validate_actions(action, control: str, n: int) -> np.ndarray:
 
 @njit(cache=True)
 def pressure_commands(p_cmd, action, dp_max, p_lo, p_hi, u):
-    """Paper eq. 8 on every arm: pD += dp1, pC -= dp1, pA += dp2, pB -= dp2, commands kept in [p_lo, p_hi].
+    """Paper eq. 8 on every arm: pD += dp1, pC -= dp1, pA += dp2, pB -= dp2, commands kept in
+    [p_lo[i], p_hi[i]] (N,) [Pa abs].
 
     p_cmd (N, 4) [Pa abs] is updated in place; action (N, 2) is clipped to [-1, 1] and scaled by dp_max
     [Pa]; the new commands are written to u[:, :4].
@@ -64,5 +65,5 @@ def pressure_commands(p_cmd, action, dp_max, p_lo, p_hi, u):
         p_cmd[i, 2] -= dp1
         p_cmd[i, 3] += dp1
         for m in range(4):
-            p_cmd[i, m] = min(max(p_cmd[i, m], p_lo), p_hi)
+            p_cmd[i, m] = min(max(p_cmd[i, m], p_lo[i]), p_hi[i])
             u[i, m] = p_cmd[i, m]

@@ -75,10 +75,18 @@ class PamArmCore:
         self.ee_err = np.zeros(n)
         self.contact = np.zeros((n, 2), dtype=np.bool_)
         self.weights = np.array([c.reward_weights[name] for name in TERM_NAMES])
-        self._p_max_gauge = base.muscle.max_gauge_pa
-        self._p_atm = base.pneumatic.p_atm_pa
+        self._p_max_gauge = base.muscle.max_gauge_pa  # observation scale of the pressures
+        # Per-arm bounds of the pressure commands [Pa abs]: atmosphere to the lower of the muscle's
+        # rating and the arm's (possibly randomised) supply.
+        self.p_cmd_lo = np.full(n, base.pneumatic.p_atm_pa)
+        self.p_cmd_hi = np.full(n, self._command_ceiling(base))
 
     # ---- reset -------------------------------------------------------------------------------------
+    @staticmethod
+    def _command_ceiling(params: PamArmParams) -> float:
+        """Highest pressure command [Pa abs] of an arm: its supply, or the muscles' rating if lower."""
+        return min(params.pneumatic.p_atm_pa + params.muscle.max_gauge_pa, params.pneumatic.supply_pa)
+
     def _draw_params(self, rng: np.random.Generator) -> PamArmParams:
         params = self._base_params
         for key in sorted(self.config.randomize):
@@ -98,12 +106,15 @@ class PamArmCore:
             self._last_grid = traj.joint(self._grid_s)
         self.q_des[i], self.w_des[i] = self._last_grid
         if self.config.randomize:
-            self.arm_params[i] = self._draw_params(rng)
-            self.batch.params[i] = pack(self.arm_params[i])
+            params = self._draw_params(rng)
+            self.arm_params[i] = params
+            self.batch.params[i] = pack(params)
+            self.p_cmd_lo[i] = params.pneumatic.p_atm_pa
+            self.p_cmd_hi[i] = self._command_ceiling(params)
         if self._noisy:
             self.noise[i] = rng.standard_normal(self.noise[i].shape, dtype=np.float32)
         q0 = self.q_des[i, 0]
-        p_co = self._p_atm + self.config.co_contraction_bar * BAR_PA
+        p_co = self.p_cmd_lo[i] + self.config.co_contraction_bar * BAR_PA
         pressures = holding_pressures(self.batch.params[i], q0, p_co, p_co)
         x = self.batch.state[i]
         x[:] = 0.0
@@ -126,7 +137,8 @@ class PamArmCore:
         return u
 
     # ---- snapshots ---------------------------------------------------------------------------------
-    _PER_ARM = ("q_des", "w_des", "noise", "t", "_queue", "p_cmd", "air_prev", "valve_switches", "toggles",
+    _PER_ARM = ("q_des", "w_des", "noise", "t", "_queue", "p_cmd", "p_cmd_lo", "p_cmd_hi", "air_prev",
+                "valve_switches", "toggles",
                 "obs", "terms", "reward", "joint_err", "ee_err", "contact")
 
     def get_state(self) -> dict:
@@ -153,14 +165,14 @@ class PamArmCore:
         """Simulator input (N, N_INPUT) for a validated action batch, before the delay line.
 
         valves: action (N, 8) in {0, 1}. pressure: action (N, 2) in [-1, 1], scaled by dp_max_pa and
-        mixed by paper eq. 8 into the pressure commands, which stay in [p_atm, p_atm + max working].
+        mixed by paper eq. 8 into the pressure commands, which stay in [p_atm, min(p_atm + max working,
+        supply)] of each arm.
         """
         u = self._u
         if self.config.control == "valves":
             u[:] = action
         else:
-            pressure_commands(self.p_cmd, action, self.config.dp_max_pa, self._p_atm,
-                              self._p_atm + self._p_max_gauge, u)
+            pressure_commands(self.p_cmd, action, self.config.dp_max_pa, self.p_cmd_lo, self.p_cmd_hi, u)
         return u
 
     def step(self, action: np.ndarray) -> None:

@@ -39,6 +39,21 @@ def observation_space_for(n_lookahead: int) -> spaces.Box:
     return spaces.Box(-ob.OBS_BOUND, ob.OBS_BOUND, (ob.obs_size(n_lookahead),), np.float32)
 
 
+def restore_state(env: gym.Env, state: dict) -> None:
+    """Restore a :meth:`PamArmEnv.get_state` snapshot into ``env``, bare or wrapped by gym.make.
+
+    Besides the env itself this sets the step count of any TimeLimit wrapper around it (Gymnasium keeps
+    that count in the wrapper, out of the env's reach), so truncation comes at the same step as it
+    would have.
+    """
+    env.unwrapped.set_state(state)
+    steps = int(state["core"]["t"][0])
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, gym.wrappers.TimeLimit):
+            env._elapsed_steps = steps
+        env = env.env
+
+
 class PamArmEnv(gym.Env):
     """
     ## Description
@@ -182,7 +197,10 @@ class PamArmEnv(gym.Env):
                 "trace": list(self._trace)}
 
     def set_state(self, state: dict) -> None:
-        """Restore a snapshot from :meth:`get_state` of an env with the same configuration."""
+        """Restore a snapshot from :meth:`get_state` of an env with the same configuration.
+
+        On a gym.make env use :func:`restore_state`, which also restores the TimeLimit's step count.
+        """
         self._core.set_state(state["core"])
         self.np_random.bit_generator.state = state["rng"]
         self._trace = list(state["trace"])

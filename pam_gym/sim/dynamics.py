@@ -9,7 +9,10 @@ Input of one arm, shape (N_INPUT,), held constant over a substep:
 
 Arm (DESIGN 3.3): M(q) q'' + C(q, q') q' + G(q) = Q with uniform-rod links, gravity along -y,
 Q_k = -sum_i F_i dh_i/dtheta_k (paper eq. 4 with pulleys) + spring on joint 1 + joint damping + end stops.
-Pressure (paper eq. 1, isothermal): dp/dt = (R_s T (m_in - m_out) - p dV/dt) / V.
+Pressure (paper eq. 1, isothermal): dp/dt = (R_s T (m_in - m_out) - p dV/dt) / V, except that a
+muscle at or below atmospheric pressure does not expand with the braid (its slack bladder wrinkles), so
+it is not pulled into a vacuum. A sealed muscle that is stretched is compressed like any closed chamber
+and may exceed the supply pressure; only the valves bound the pressure when open.
 Pressure mode (paper eqs. 7-8): a proportional valve with first-order lag, dp/dt = (p_ref - p) / tau;
 with tau = 0 the integrator sets p = p_ref at the command and dp/dt = 0 (the paper's ideal case).
 """
@@ -114,7 +117,10 @@ def rhs(x, u, mode, P, dx):
                 air += m_in if m_in > 0.0 else 0.0
             if u[2 * i + 1] != 0.0:
                 m_net -= u[2 * i + 1] * mass_flow(p, P[I_P_ATM], P)
-            dp = (rt * m_net - p * vdot) / v
+            # A slack bladder at or below atmosphere wrinkles instead of drawing a vacuum as the braid
+            # widens: expansion does no work on the gas there (the force is zero anyway).
+            expansion = p * vdot if (vdot < 0.0 or p > P[I_P_ATM]) else 0.0
+            dp = (rt * m_net - expansion) / v
         else:
             tau_p = P[I_TAU_P]
             dp = (u[i] - p) / tau_p if tau_p > 0.0 else 0.0
