@@ -176,31 +176,6 @@ def vector_rate(n: int, budget: Budget, **kwargs) -> float:
     return r
 
 
-def _array_bytes(*objs) -> int:
-    """Sum of nbytes of the numpy arrays held by the objects' attributes (also in lists, tuples and
-    dicts), each array counted once."""
-    seen: set[int] = set()
-    total = 0
-
-    def visit(value):
-        nonlocal total
-        if isinstance(value, np.ndarray):
-            if id(value) not in seen:
-                seen.add(id(value))
-                total += value.nbytes
-        elif isinstance(value, (list, tuple)):
-            for v in value:
-                visit(v)
-        elif isinstance(value, dict):
-            for v in value.values():
-                visit(v)
-
-    for obj in objs:
-        for value in vars(obj).values():
-            visit(value)
-    return total
-
-
 def _proc_status_kib(field: str) -> int | None:
     try:
         with open("/proc/self/status") as f:
@@ -263,7 +238,7 @@ def memory_rows(budget: Budget) -> list[Row]:
     else:  # ru_maxrss delta: 0 unless the work exceeds the process's earlier peak
         rss_delta_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - maxrss0) * 1024 / 1e6
         rss_how = "peak RSS growth (getrusage maxrss delta)"
-    nbytes = _array_bytes(venv, venv._core, venv._core.batch)
+    nbytes = venv.buffer_nbytes()
     state_mb = venv._core.batch.state.nbytes / 1e6
     del venv
     gc.collect()

@@ -409,40 +409,15 @@ def test_parallel_picked_by_batch_size():
 
 
 # ---- memory -----------------------------------------------------------------------------------------
-def _array_bytes(*objs) -> int:
-    """Sum of nbytes of the numpy arrays held by the objects' attributes (also inside lists, tuples and
-    dicts), each array counted once."""
-    seen: set[int] = set()
-    total = 0
-
-    def visit(value):
-        nonlocal total
-        if isinstance(value, np.ndarray):
-            if id(value) not in seen:
-                seen.add(id(value))
-                total += value.nbytes
-        elif isinstance(value, (list, tuple)):
-            for v in value:
-                visit(v)
-        elif isinstance(value, dict):
-            for v in value.values():
-                visit(v)
-
-    for obj in objs:
-        for value in vars(obj).values():
-            visit(value)
-    return total
-
-
 @pytest.mark.parametrize("env_id", ["PamArm-v0", "PamArmRandom-v0"])
 def test_memory_of_4096_arms(env_id):
     """Default settings (sensor noise would add a (N, steps + 1, 8) float32 table)."""
     venv = gym.make_vec(env_id, num_envs=4096)
     venv.reset(seed=0)
     if env_id == "PamArm-v0":  # the buffers are allocated up front: stepping adds none
-        before = _array_bytes(venv, venv._core, venv._core.batch)
+        before = venv.buffer_nbytes()
         venv.step(np.zeros((4096, 8), dtype=np.int8))
-        assert _array_bytes(venv, venv._core, venv._core.batch) == before
-    total = _array_bytes(venv, venv._core, venv._core.batch)
+        assert venv.buffer_nbytes() == before
+    total = venv.buffer_nbytes()
     assert total < 50e6, f"{total / 1e6:.1f} MB"
     assert total >= venv._core.batch.state.nbytes + venv._core.batch.params.nbytes

@@ -137,6 +137,30 @@ class PamArmVectorEnv(VectorEnv):
         infos["final_info"], infos["_final_info"] = final_infos, truncated.copy()
         return core.obs.copy(), rewards, self._false.copy(), truncated, infos
 
+    def buffer_nbytes(self) -> int:
+        """Bytes of every numpy array the env holds (state, parameters, desired paths, noise, delay
+        line, outputs), each array counted once: the memory that grows with num_envs."""
+        seen: set[int] = set()
+        total = 0
+
+        def visit(value) -> None:
+            nonlocal total
+            if isinstance(value, np.ndarray):
+                if id(value) not in seen:
+                    seen.add(id(value))
+                    total += value.nbytes
+            elif isinstance(value, (list, tuple)):
+                for v in value:
+                    visit(v)
+            elif isinstance(value, dict):
+                for v in value.values():
+                    visit(v)
+
+        for obj in (self, self._core, self._core.batch):
+            for value in vars(obj).values():
+                visit(value)
+        return total
+
     def current_infos(self) -> dict:
         """Per-sub-env diagnostics as arrays with leading N (the infos of reset and step)."""
         core = self._core
