@@ -212,7 +212,7 @@ class BinaryVoteInference:
         self.table = table.astype(np.uint8)
         bits = self.table.reshape(25, -1).T.astype(np.float64)  # (n_bits, 25)
         self.n_bits = bits.shape[0]
-        self._votes = np.concatenate((bits, 1.0 - bits))  # (2 n_bits, 25): for, against
+        self._votes = np.ascontiguousarray(np.concatenate((bits, 1.0 - bits)))  # (2 n_bits, 25): for, against
 
     def __call__(self, strengths: np.ndarray) -> np.ndarray:
         """Bits (N, n_bits) uint8 for rule strengths (N, 5, 5)."""

@@ -49,11 +49,13 @@ PID_DEFAULTS: dict[str, dict[str, Any]] = {
                "deadband": 1.0, "hysteresis": 0.035, "antagonist": True},
     "pressure": {"kp": [0.06, 31.0], "ki": [2.0, 1000.0], "kd": [73.0, 6.4], "kff": [0.05, 0.034], "i_max": 0.5},
 }
+#: Fuzzy-PID defaults: the PID defaults and a schedule rounded from differential evolution with the PID
+#: gains fixed (``python -m baselines.tune_fuzzy --agent fuzzy-pid --control valves|pressure``).
 FUZZY_PID_DEFAULTS: dict[str, dict[str, Any]] = {
-    "valves": {**PID_DEFAULTS["valves"], "e_big": 0.02, "edot_big": 0.2, "kp_big": 1.0, "ki_big": 1.0,
-               "kd_big": 1.0},
-    "pressure": {**PID_DEFAULTS["pressure"], "e_big": 0.02, "edot_big": 0.2, "kp_big": 1.0, "ki_big": 1.0,
-                 "kd_big": 1.0},
+    "valves": {**PID_DEFAULTS["valves"], "e_big": [0.0026, 0.0016], "edot_big": [0.039, 1.1], "kp_big": 0.21,
+               "ki_big": 1.3, "kd_big": 5.1},
+    "pressure": {**PID_DEFAULTS["pressure"], "e_big": [0.17, 0.0057], "edot_big": [0.95, 0.026], "kp_big": 0.34,
+                 "ki_big": 2.0, "kd_big": 0.56},
 }
 
 # Relay state (-1, 0, +1) of each joint -> valve bits [in_A, out_A, in_B, out_B, in_C, out_C, in_D, out_D].

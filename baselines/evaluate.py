@@ -27,9 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -39,7 +37,7 @@ import numpy as np
 
 import agents
 import pam_gym
-from pam_gym.envs import observation as ob
+from baselines import atomic
 from pam_gym.sim import BAR_PA
 from pam_gym.tasks import TASKS
 
@@ -86,27 +84,11 @@ def _numbers(value: Any) -> Any:
 
 
 def write_json_atomic(data: dict, path: str | Path) -> Path:
-    """Write ``data`` as JSON to ``path`` through a temporary file in the same folder and os.replace.
+    """Write ``data`` as JSON to ``path`` atomically (:mod:`baselines.atomic`).
 
-    If serialising or writing fails, the temporary file is removed and an existing ``path`` is untouched.
+    Serialising happens before anything is written, so if it fails an existing ``path`` is untouched.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=2, allow_nan=False)
-            f.write("\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return atomic.write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
 
 
 def _jsonable(value: Any) -> Any:
@@ -161,7 +143,7 @@ def run_episodes(agent: agents.Agent, env, seed: int, progress: bool = False) ->
 
     def record(t, obs, info):
         rec["time_s"][t] = info["time_s"][0]
-        rec["desired"][t] = ob.THETA_MID_RAD + ob.THETA_HALF_RANGE_RAD * obs[:, ob.DESIRED_ANGLES].astype(np.float64)
+        rec["desired"][t] = info["desired_angles"]
         rec["error"][t] = info["joint_error"]
         rec["pressures"][t] = info["pressures"]
 
@@ -245,7 +227,8 @@ def evaluate(agent_name: str, control: str | None = None, task: str = "paper_lin
     """Run ``agent_name`` for ``episodes`` episodes (seeds seed..seed+K-1) and return the metrics dict.
 
     With ``out``, writes ``out/metrics.json`` (atomically, last) and, if ``plots``, the figures of
-    episode 0 and ``episode0.npz``. ``split`` applies to the random tasks (reach, random_smooth) only.
+    episode 0 and ``episode0.npz``. fuzzy-pressure agents get ``env_dp_max_pa`` and pid / fuzzy-pid
+    ``dt`` from the env's configuration unless ``agent_params`` sets them. ``split`` applies to the random tasks (reach, random_smooth) only.
     ``quiet=False`` shows a progress bar when stderr is a terminal.
     """
     if not (isinstance(episodes, int) and episodes >= 1):
@@ -255,8 +238,11 @@ def evaluate(agent_name: str, control: str | None = None, task: str = "paper_lin
     started = time.perf_counter()
     env, used_kwargs = make_env(control, task, split, episodes, env_kwargs)
     try:
+        # Agents that need the env's scales get them unless given: the pressure step, the control period.
         if agent_name.startswith("fuzzy-pressure") and control == "pressure":
             agent_params.setdefault("env_dp_max_pa", env.config.dp_max_pa)
+        if agent_name in ("pid", "fuzzy-pid"):
+            agent_params.setdefault("dt", 1.0 / env.config.control_hz)
         agent = agents.make(agent_name, env, **agent_params)
         rec = run_episodes(agent, env, seed, progress=not quiet and sys.stderr.isatty())
         p_atm = env.config.base_params.pneumatic.p_atm_pa

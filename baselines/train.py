@@ -428,7 +428,23 @@ def versions() -> dict:
     import pam_gym
     return {"python": platform.python_version(), "pam_gym": pam_gym.__version__,
             "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
-            "gymnasium": gymnasium.__version__, "numpy": np.__version__}
+            "gymnasium": gymnasium.__version__, "numpy": np.__version__, "git": git_revision()}
+
+
+def git_revision() -> str | None:
+    """Commit of the source tree (with "-dirty" if it has local changes), None outside a git checkout."""
+    import subprocess
+    root = Path(__file__).resolve().parent.parent
+    try:
+        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True,
+                             text=True, timeout=10)
+        if rev.returncode != 0:
+            return None
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return rev.stdout.strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return None
 
 
 def _plain(x):

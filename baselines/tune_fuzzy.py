@@ -39,6 +39,7 @@ import numpy as np
 import agents
 from agents.fuzzy_agents import PRESSURE_DEFAULTS, VALVE_DEFAULTS, stack_rows, tuned_path
 from agents.pid import FUZZY_PID_DEFAULTS, PID_DEFAULTS
+from baselines import atomic
 from baselines.evaluate import make_env
 
 CONTACT_PENALTY_DEG = 10.0
@@ -238,24 +239,11 @@ def _rounded(params: dict[str, Any], digits: int = 4) -> dict[str, Any]:
 
 def save_yaml(doc: dict, path: str | Path, command: str) -> Path:
     """Write the document with a header comment and the command, atomically."""
-    import os
-    import tempfile
-
     import yaml
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     text = (f"# Written by baselines/tune_fuzzy.py; the agent {doc['agent']!r} loads 'params'.\n"
             + yaml.safe_dump({**doc, "command": command}, sort_keys=False, default_flow_style=None, width=110))
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic.write_text(path, text)
 
 
 def main(argv: list[str] | None = None) -> dict:

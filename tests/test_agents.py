@@ -22,17 +22,19 @@ IN_A, OUT_A, IN_B, OUT_B, IN_C, OUT_C, IN_D, OUT_D = range(8)
 REFERENCE = [("fuzzy-valve", "valves"), ("fuzzy-valve-tuned", "valves"), ("pid", "valves"),
              ("fuzzy-pid", "valves"), ("fuzzy-pressure", "pressure"), ("fuzzy-pressure-tuned", "pressure"),
              ("pid", "pressure"), ("fuzzy-pid", "pressure")]
-#: Bounds [joint 1, joint 2] on the paper line, deg: max |e| and RMS, about 1.5x what the agents reach
-#: (docs/reproducing_the_paper.md has the exact numbers).
+#: Bounds [joint 1, joint 2] on the paper line, deg, as ((max |e|), (RMS)): about 1.5x what the agents
+#: reach with their defaults (in brackets, from `make demo`; docs/reproducing_the_paper.md). Binary
+#: 10 ms valve pulses move a joint by ~2.5 deg each, so the valve agents' errors are degrees; the
+#: pressure agents' are hundredths of a degree.
 BOUNDS_DEG = {
-    ("fuzzy-valve", "valves"): ((3.5, 4.0), (2.0, 1.6)),
-    ("fuzzy-valve-tuned", "valves"): ((3.5, 4.0), (2.0, 1.6)),
-    ("pid", "valves"): ((3.5, 4.0), (2.0, 1.6)),
-    ("fuzzy-pid", "valves"): ((3.5, 4.0), (2.0, 1.6)),
-    ("fuzzy-pressure", "pressure"): ((0.05, 0.15), (0.02, 0.1)),
-    ("fuzzy-pressure-tuned", "pressure"): ((0.05, 0.15), (0.02, 0.1)),
-    ("pid", "pressure"): ((0.5, 0.8), (0.2, 0.5)),
-    ("fuzzy-pid", "pressure"): ((0.5, 0.8), (0.2, 0.5)),
+    ("fuzzy-valve", "valves"): ((3.3, 3.9), (1.8, 1.5)),  # (2.16, 2.58), (1.19, 0.99)
+    ("fuzzy-valve-tuned", "valves"): ((2.7, 3.9), (1.3, 1.4)),  # (1.80, 2.58), (0.85, 0.91)
+    ("pid", "valves"): ((2.4, 2.7), (1.05, 1.2)),  # (1.56, 1.78), (0.69, 0.80)
+    ("fuzzy-pid", "valves"): ((1.05, 2.1), (0.5, 1.1)),  # (0.69, 1.40), (0.31, 0.71)
+    ("fuzzy-pressure", "pressure"): ((0.02, 0.1), (0.01, 0.075)),  # (0.0122, 0.0656), (0.0062, 0.0495)
+    ("fuzzy-pressure-tuned", "pressure"): ((0.005, 0.08), (0.0035, 0.05)),  # (0.0031, 0.052), (0.0022, 0.031)
+    ("pid", "pressure"): ((0.004, 0.025), (0.0025, 0.0075)),  # (0.0026, 0.0162), (0.0016, 0.0047)
+    ("fuzzy-pid", "pressure"): ((0.004, 0.042), (0.0025, 0.01)),  # (0.0025, 0.028), (0.0015, 0.0065)
 }
 
 
@@ -51,33 +53,36 @@ def hand_obs(e=(0.0, 0.0), e_dot=(0.0, 0.0), time_left=0.5) -> np.ndarray:
 
 
 # ---- sign conventions on hand-made observations -------------------------------------------------------
-# (agent, control, e, e_dot, valve bits that must be 1, bits that must be 0)
+# (agent, params, e, e_dot, valve bits that must be 1, bits that must be 0); the PID cases use a large Kp
+# (and no integral) so that one step crosses the relay's deadband.
+PD = {"kp": 100.0, "ki": 0.0}
 VALVE_CASES = [
-    ("fuzzy-valve", (0.0, 0.01), (0.0, 0.0), [IN_A], [OUT_A, IN_B, OUT_B, IN_C, OUT_C]),  # e2 PB: fill A
-    ("fuzzy-valve", (0.0, -0.01), (0.0, -2.0), [OUT_A], [IN_A, IN_B, OUT_B, IN_C, OUT_C]),  # e2 NB, e2_dot NB
-    ("fuzzy-valve", (0.01, 0.0), (0.0, 0.0), [OUT_D], [IN_D, IN_B, OUT_B, IN_C, OUT_C]),  # e1 PB: exhaust D
-    ("fuzzy-valve", (-0.01, 0.0), (-2.0, 0.0), [IN_D], [OUT_D, IN_B, OUT_B, IN_C, OUT_C]),  # e1 NB, NB: fill D
-    ("fuzzy-valve", (0.0, 0.0), (0.0, 0.0), [], list(range(8))),  # Z, Z: all closed
-    ("pid", (0.0, 0.1), (0.0, 0.0), [IN_A], [OUT_A, IN_D, OUT_D]),
-    ("pid", (0.0, -0.1), (0.0, 0.0), [OUT_A], [IN_A, IN_D, OUT_D]),
-    ("pid", (0.1, 0.0), (0.0, 0.0), [OUT_D], [IN_D, IN_A, OUT_A]),
-    ("pid", (-0.1, 0.0), (0.0, 0.0), [IN_D], [OUT_D, IN_A, OUT_A]),
-    ("pid", (0.0, 0.0), (0.0, 0.0), [], list(range(8))),
-    ("fuzzy-pid", (0.1, 0.1), (0.0, 0.0), [IN_A, OUT_D], [OUT_A, IN_D]),
-    ("fuzzy-pid", (-0.1, -0.1), (0.0, 0.0), [OUT_A, IN_D], [IN_A, OUT_D]),
+    ("fuzzy-valve", {}, (0.0, 0.01), (0.0, 0.0), [IN_A], [OUT_A, IN_B, OUT_B, IN_C, OUT_C]),  # e2 PB: fill A
+    ("fuzzy-valve", {}, (0.0, -0.01), (0.0, -2.0), [OUT_A], [IN_A, IN_B, OUT_B, IN_C, OUT_C]),  # e2, e2_dot NB
+    ("fuzzy-valve", {}, (0.01, 0.0), (0.0, 0.0), [OUT_D], [IN_D, IN_B, OUT_B, IN_C, OUT_C]),  # e1 PB: exhaust D
+    ("fuzzy-valve", {}, (-0.01, 0.0), (-2.0, 0.0), [IN_D], [OUT_D, IN_B, OUT_B, IN_C, OUT_C]),  # e1, e1_dot NB
+    ("fuzzy-valve", {}, (0.0, 0.0), (0.0, 0.0), [], list(range(8))),  # Z, Z: all closed
+    ("pid", PD, (0.0, 0.1), (0.0, 0.0), [IN_A, OUT_B], [OUT_A, IN_B, IN_C, OUT_C, IN_D, OUT_D]),
+    ("pid", PD, (0.0, -0.1), (0.0, 0.0), [OUT_A, IN_B], [IN_A, OUT_B, IN_C, OUT_C, IN_D, OUT_D]),
+    ("pid", PD, (0.1, 0.0), (0.0, 0.0), [OUT_D, IN_C], [IN_D, OUT_C, IN_A, OUT_A, IN_B, OUT_B]),
+    ("pid", PD, (-0.1, 0.0), (0.0, 0.0), [IN_D, OUT_C], [OUT_D, IN_C, IN_A, OUT_A, IN_B, OUT_B]),
+    ("pid", {**PD, "antagonist": False}, (0.1, 0.1), (0.0, 0.0), [IN_A, OUT_D], [OUT_A, IN_B, OUT_B, IN_C, OUT_C, IN_D]),
+    ("pid", {}, (0.0, 0.0), (0.0, 0.0), [], list(range(8))),
+    ("fuzzy-pid", PD, (0.1, 0.1), (0.0, 0.0), [IN_A, OUT_D], [OUT_A, IN_D]),
+    ("fuzzy-pid", PD, (-0.1, -0.1), (0.0, 0.0), [OUT_A, IN_D], [IN_A, OUT_D]),
 ]
 
 
-@pytest.mark.parametrize("name, e, e_dot, on, off", VALVE_CASES)
-def test_valve_agents_open_the_right_valves(name, e, e_dot, on, off):
-    bits = agents.make(name, spaces_for("valves")).act(hand_obs(e, e_dot))
+@pytest.mark.parametrize("name, params, e, e_dot, on, off", VALVE_CASES)
+def test_valve_agents_open_the_right_valves(name, params, e, e_dot, on, off):
+    bits = agents.make(name, spaces_for("valves"), **params).act(hand_obs(e, e_dot))
     assert bits.shape == (8,) and bits.dtype == np.int8
     assert all(bits[i] == 1 for i in on), bits
     assert all(bits[i] == 0 for i in off), bits
 
 
 def test_pid_antagonist_drives_b_and_c():
-    agent = agents.make("pid", spaces_for("valves"), antagonist=True)
+    agent = agents.make("pid", spaces_for("valves"), antagonist=True, **PD)
     assert agent.act(hand_obs((0.1, 0.1))).tolist() == [1, 0, 0, 1, 1, 0, 0, 1]  # fill A, C; exhaust B, D
     agent.reset()
     assert agent.act(hand_obs((-0.1, -0.1))).tolist() == [0, 1, 1, 0, 0, 1, 1, 0]
@@ -220,7 +225,7 @@ def test_pid_anti_windup_bounds_the_integral_action():
 
 
 def test_valve_relay_hysteresis():
-    agent = agents.make("pid", spaces_for("valves"), kp=10.0, kd=0.0, hysteresis=0.5)
+    agent = agents.make("pid", spaces_for("valves"), kp=10.0, ki=0.0, kd=0.0, kff=0.0, hysteresis=0.5)
     on = lambda e2: agent.act(hand_obs((0.0, e2)))[IN_A]  # noqa: E731  (u = 10 e2, deadband 1)
     assert [on(0.05), on(0.11), on(0.07), on(0.04), on(0.07)] == [0, 1, 1, 0, 0]
 

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -20,25 +18,22 @@ import agents  # noqa: E402
 import pam_gym  # noqa: E402,F401
 from baselines import compare  # noqa: E402
 
-ROOT = Path(__file__).resolve().parent.parent
-
-
 @pytest.fixture(scope="module")
 def models_dir(tmp_path_factory) -> Path:
-    """models/ppo-valves and models/sac-pressure, trained for a few hundred steps (subprocesses)."""
+    """models/ppo-valves and models/sac-pressure, trained for a few hundred steps.
+
+    In-process (``baselines.train.main``): tests/test_train.py covers the subprocess path a user takes.
+    """
+    from baselines import train
     root = tmp_path_factory.mktemp("models")
     jobs = {
         "ppo-valves": ["--algo", "ppo", "--control", "valves", "--hp", "n_steps=32", "batch_size=64"],
         "sac-pressure": ["--algo", "sac", "--control", "pressure", "--hp", "learning_starts=64",
                          "buffer_size=2000", "batch_size=32"],
     }
-    procs = [subprocess.Popen([sys.executable, "-m", "baselines.train", "--timesteps", "256", "--n-envs", "4",
-                               "--no-progress", "--eval-freq", "128", "--n-eval-episodes", "2",
-                               "--out", str(root / name), *args], cwd=ROOT, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True) for name, args in jobs.items()]
-    for p in procs:
-        out, err = p.communicate(timeout=240)
-        assert p.returncode == 0, out + err
+    for name, args in jobs.items():
+        assert train.main(["--timesteps", "256", "--n-envs", "4", "--no-progress", "--eval-freq", "128",
+                           "--n-eval-episodes", "2", "--verbose", "0", "--out", str(root / name), *args]) == 0
     return root
 
 

@@ -35,11 +35,15 @@ TINY = {
 CASES = [("ppo", "valves"), ("ppo", "pressure"), ("sac", "pressure"), ("td3", "pressure"), ("a2c", "valves")]
 
 
+def train_args(algo, control, out, timesteps=256, extra=()):
+    return ["--algo", algo, "--control", control, "--timesteps", str(timesteps), "--n-envs", "4",
+            "--out", str(out), "--no-progress", "--eval-freq", "128", "--checkpoint-freq", "128",
+            "--n-eval-episodes", "2", "--hp", *TINY[algo], *extra]
+
+
 def run_train(algo, control, out, timesteps=256, extra=(), check=True, timeout=240):
-    cmd = [sys.executable, "-m", "baselines.train", "--algo", algo, "--control", control,
-           "--timesteps", str(timesteps), "--n-envs", "4", "--out", str(out), "--no-progress",
-           "--eval-freq", "128", "--checkpoint-freq", "128", "--n-eval-episodes", "2",
-           "--hp", *TINY[algo], *extra]
+    """As a user runs it: ``python -m baselines.train ...`` in a subprocess."""
+    cmd = [sys.executable, "-m", "baselines.train", *train_args(algo, control, out, timesteps, extra)]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     if check:
         assert proc.returncode == 0, f"{' '.join(cmd)}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
@@ -79,10 +83,11 @@ def test_train_then_resume(tmp_path, algo, control):
         assert ev["paper_rms_deg"].shape == (len(t1),)
 
     # Without --resume an existing run is not overwritten.
-    proc = run_train(algo, control, out, check=False)
-    assert proc.returncode != 0 and "--resume" in proc.stderr
+    with pytest.raises(SystemExit, match="--resume"):
+        train.main(train_args(algo, control, out))
 
-    run_train(algo, control, out, timesteps=512, extra=["--resume"])
+    # Resume in-process (saves a second interpreter start; filterwarnings=error applies here too).
+    assert train.main(train_args(algo, control, out, timesteps=512, extra=["--resume", "--verbose", "0"])) == 0
     resumed = load_model(algo, out)
     assert resumed.num_timesteps >= 512 > first  # the step count continues
     cfg = yaml.safe_load((out / "config.yml").read_text())
@@ -120,7 +125,8 @@ def test_interrupt_writes_checkpoint_and_resume_finishes(tmp_path):
     steps = train.list_checkpoints(out / "checkpoints")
     assert steps and steps[-1] == cfg["num_timesteps"] > 0 and steps[-1] < 100000
     assert not (out / "model.zip").exists()
-    run_train("ppo", "valves", out, timesteps=steps[-1] + 256, extra=["--resume"])
+    assert train.main(train_args("ppo", "valves", out, timesteps=steps[-1] + 256,
+                                 extra=["--resume", "--verbose", "0"])) == 0
     assert load_model("ppo", out).num_timesteps >= steps[-1] + 256
 
 

@@ -3,37 +3,37 @@ agent: fuzzy-pressure-tuned
 base_agent: fuzzy-pressure
 control: pressure
 params:
-  e_range: [0.101, 0.05292]
-  edot_range: [0.1704, 0.453]
-  dp_max: [98740.0, 20760.0]
-objective: 0.04068718009921124
+  e_range: [0.04015, 0.006139]
+  edot_range: [0.03471, 0.05873]
+  dp_max: [21310.0, 3974.0]
+objective: 0.03868614497701302
 training_metrics:
-  objective: 0.04068718009921124
+  objective: 0.03868614497701302
   paper_line:
-    objective: 0.03126769952011837
-    rms_deg: [0.0020437819123172653, 0.03804024399682059]
-    air_nl: 0.22451373131098873
+    objective: 0.029818399268308843
+    rms_deg: [0.002234121447650051, 0.030749126442860562]
+    air_nl: 0.2665355064610707
     contact_fraction: 0.0
   random_smooth:
-    objective: 0.050106660678304105
-    rms_deg: [0.006146785796617785, 0.031022114897200782]
-    air_nl: 0.6304442066278966
+    objective: 0.04755389068571719
+    rms_deg: [0.008818713736346922, 0.025006655809292042]
+    air_nl: 0.6128241182579541
     contact_fraction: 0.0
 defaults:
-  params: {e_range: 0.02, edot_range: 0.12, dp_max: 10000.0}
-  objective: 1.6262448645895076
+  params: {e_range: 0.05, edot_range: 0.1, dp_max: 10000.0}
+  objective: 0.08800135489235218
   training_metrics:
-    objective: 1.6262448645895076
+    objective: 0.08800135489235218
     paper_line:
-      objective: 0.03336285265219359
-      rms_deg: [0.009541816878662745, 0.03180569823760143]
-      air_nl: 0.2537819018812299
+      objective: 0.03940159625993059
+      rms_deg: [0.006154543317394023, 0.04953211237945212]
+      air_nl: 0.23116536823015033
       contact_fraction: 0.0
     random_smooth:
-      objective: 3.2191268765268215
-      rms_deg: [5.437598799048083, 0.7541973323799984]
-      air_nl: 1.589576216255615
-      contact_fraction: 0.004375
+      objective: 0.13660111352477378
+      rms_deg: [0.13576731277257023, 0.02837748226716254]
+      air_nl: 1.0905743200981473
+      contact_fraction: 0.0
 training_data:
   paper_line: {episodes: 1}
   random_smooth:
@@ -58,6 +58,6 @@ optimizer:
     edot_range[1]: [0.01, 10.0]
     dp_max[0]: [1000.0, 100000.0]
     dp_max[1]: [1000.0, 100000.0]
-wall_time_s: 87.8
-created: '2026-12-13T02:47:31Z'
+wall_time_s: 140.3
+created: '2026-12-13T03:14:00Z'
 command: python -m baselines.tune_fuzzy --control pressure

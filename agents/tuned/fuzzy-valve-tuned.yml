@@ -46,7 +46,7 @@ optimizer:
   seed: 0
   maxiter: 40
   popsize: 8
-  nfev: 41
+  evaluations: 1314
   nit: 40
   message: Maximum number of iterations has been exceeded.
   space: log10
@@ -55,6 +55,6 @@ optimizer:
     e_range[1]: [0.0001, 0.1]
     edot_range[0]: [0.01, 10.0]
     edot_range[1]: [0.01, 10.0]
-wall_time_s: 86.4
-created: '2026-12-13T02:45:51Z'
+wall_time_s: 94.8
+created: '2026-12-13T03:14:54Z'
 command: python -m baselines.tune_fuzzy --control valves

@@ -1,6 +1,8 @@
 # PPO for PamArm (rl-baselines3-zoo style: "<env id>-<control>" -> hyperparameters).
 # Keys: constructor arguments of stable_baselines3.PPO, or baselines.train.TRAIN_KEYS.
-# Floats need a dot or an exponent with a dot (3.0e-4): yaml.safe_load reads "3e-4" as a string.
+# Floats need a dot (3.0e-4): yaml.safe_load reads "3e-4" as a string. "lin_<x>": linear decay to 0.
+# Budgets: at most 30 min on the 2-core machine (measured: valves 10M steps in 26 min at 6.4k fps
+# while other jobs shared the cores; the pressure-mode simulation is slower per step).
 PamArmRandom-v0-valves: &ppo_valves
   n_envs: 64
   n_timesteps: 10000000
@@ -19,9 +21,11 @@ PamArmRandom-v0-valves: &ppo_valves
   eval_freq: 250000
   checkpoint_freq: 1000000
   n_eval_episodes: 20
-PamArmRandom-v0-pressure:
+PamArmRandom-v0-pressure: &ppo_pressure
   <<: *ppo_valves
+  n_timesteps: 7000000
+  learning_rate: lin_3.0e-4
 PamArm-v0-valves:
   <<: *ppo_valves
 PamArm-v0-pressure:
-  <<: *ppo_valves
+  <<: *ppo_pressure

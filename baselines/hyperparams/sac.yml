@@ -1,19 +1,22 @@
 # SAC for PamArm, pressure mode only (SAC needs a Box action space).
 # Keys: constructor arguments of stable_baselines3.SAC, or baselines.train.TRAIN_KEYS.
 # Floats need a dot (3.0e-4): yaml.safe_load reads "3e-4" as a string.
+# Budget: gradient steps dominate (about 16 ms each at batch 256 on one shared core), so one update
+# per 32-env step: 2.4M env steps = 75k updates in about 25 min. Rewards: VecNormalize scales them at
+# sampling time (SB3 stores the raw rewards in the replay buffer), clipped to +-10.
 PamArmRandom-v0-pressure: &sac_pressure
-  n_envs: 16
-  n_timesteps: 3000000
+  n_envs: 32
+  n_timesteps: 2400000
   policy: MlpPolicy
-  normalize: {norm_obs: true, norm_reward: false}
+  normalize: {norm_obs: true, norm_reward: true}
   learning_rate: 1.0e-3
-  buffer_size: 300000
+  buffer_size: 500000
   learning_starts: 10000
   batch_size: 256
   tau: 0.01
   gamma: 0.98
   train_freq: 1
-  gradient_steps: 2
+  gradient_steps: 1
   ent_coef: auto
   policy_kwargs: {net_arch: [64, 64], activation_fn: relu}
   eval_freq: 100000

@@ -1,18 +1,18 @@
 # TD3 for PamArm, pressure mode only (TD3 needs a Box action space).
 # Keys: constructor arguments of stable_baselines3.TD3, or baselines.train.TRAIN_KEYS.
 PamArmRandom-v0-pressure: &td3_pressure
-  n_envs: 16
-  n_timesteps: 3000000
+  n_envs: 32
+  n_timesteps: 2400000
   policy: MlpPolicy
-  normalize: {norm_obs: true, norm_reward: false}
+  normalize: {norm_obs: true, norm_reward: true}
   learning_rate: 1.0e-3
-  buffer_size: 300000
+  buffer_size: 500000
   learning_starts: 10000
   batch_size: 256
   tau: 0.005
   gamma: 0.98
   train_freq: 1
-  gradient_steps: 2
+  gradient_steps: 1
   policy_delay: 2
   noise_type: normal
   noise_std: 0.1

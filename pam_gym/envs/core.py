@@ -208,6 +208,10 @@ class PamArmCore:
         """Air drawn from the supply since reset [normal litres], shape (N,)."""
         return self.batch.state[:, X_AIR] / KG_PER_NL
 
+    def desired_angles(self) -> np.ndarray:
+        """Desired joint angles [rad] of every arm at its current step, shape (N, 2) (a copy)."""
+        return self.q_des[np.arange(self.n), np.minimum(self.t, self.q_des.shape[1] - 1)]
+
     def info(self, i: int) -> dict:
         """Diagnostics of arm i (copies, safe to keep)."""
         x = self.batch.state[i]

@@ -43,8 +43,9 @@ class PamArmVectorEnv(VectorEnv):
 
     Observations are float32 (N, obs_dim); actions (N, 8) valve bits or (N, 2) pressure deltas.
     ``infos`` holds per-sub-env arrays: ``joint_error`` (N, 2) rad, ``ee_error`` (N,) m, ``pressures``
-    (N, 4) Pa, ``air_used`` (N,) NL, ``valve_switches`` (N,), ``contact`` (N, 2), ``time_s`` (N,), and
-    ``rewards`` a dict of (N,) raw terms.
+    (N, 4) Pa, ``air_used`` (N,) NL, ``valve_switches`` (N,), ``contact`` (N, 2), ``time_s`` (N,),
+    ``desired_angles`` and ``angles`` (N, 2) rad, and ``rewards`` a dict of (N,) raw terms: the single
+    env's info entries with a leading N.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -174,5 +175,7 @@ class PamArmVectorEnv(VectorEnv):
             "valve_switches": core.valve_switches.copy(),
             "contact": core.contact.copy(),
             "time_s": core.t * core.control_period_s,
+            "desired_angles": core.desired_angles(),
+            "angles": x[:, 0:2].copy(),
         }
 
