@@ -43,6 +43,7 @@ VECTOR_SIZES = (1, 16, 256, 4096)
 SYNC_N = 256
 PPO_N_ENVS = 64
 MEMORY_N = 4096
+AGENT_BATCH = 4096
 KERNEL_ROWS = ((1, False), (1, True), (64, False), (64, True), (4096, False), (4096, True))
 #: Issue 6's targets, checked below the table.
 TARGET_VECTOR_4096 = 500_000
@@ -298,6 +299,35 @@ def ppo_rows(budget: Budget) -> list[Row]:
     ]
 
 
+def agent_rows(budget: Budget) -> list[Row]:
+    """Time of one ``act`` call of each reference agent on a batch of 4096 observations and on one,
+    taken from real PamArm observations (paper line, mid-episode), median of repeated calls."""
+    import agents
+
+    rows = []
+    for name, control in (("fuzzy-valve", "valves"), ("fuzzy-pressure", "pressure"), ("pid", "valves"),
+                          ("fuzzy-pid", "pressure")):
+        progress(f"agent {name} act")
+        venv = gym.make_vec(ENV_ID, num_envs=AGENT_BATCH, control=control)
+        obs, _ = venv.reset(seed=0)
+        driver = agents.make(name, venv)
+        for _ in range(30):
+            obs, *_ = venv.step(driver.act(obs))
+        for label, x in (("batch 4096", obs), ("single obs", obs[0])):
+            agent = agents.make(name, venv)  # stateful agents (PID) keep one batch size per episode
+            agent.act(x)
+            reps = 20 if x.ndim == 2 else 200
+            times = []
+            for _ in range(max(3, round(reps * budget.seconds))):
+                start = time.perf_counter()
+                agent.act(x)
+                times.append(time.perf_counter() - start)
+            rows.append(Row(f"agent {name} ({control}) act, {label}", statistics.median(times) * 1e6,
+                            "microseconds per call", fmt="{:,.1f}"))
+        venv.close()
+    return rows
+
+
 def _fmt_ratio(value: float, ref: float | None, show: bool) -> str:
     return f"{value / ref:.2f}" if show and ref else ""
 
@@ -373,6 +403,7 @@ def main(argv: list[str] | None = None) -> None:
 
     ppo = ppo_rows(budget)
     rows += ppo
+    rows += agent_rows(budget)
     rows += memory
     for n, parallel in KERNEL_ROWS:
         label = f"kernel N={n} {'parallel' if parallel else 'serial'}"
