@@ -21,7 +21,7 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.base import Agent
-from agents.paper_rules import fuzzy_pressure_deltas, fuzzy_valve_bits
+from agents.paper_rules import pressure_deltas_into, valve_bits_into
 from pam_gym.envs.observation import tracking_error
 
 TUNED_DIR = Path(__file__).resolve().parent / "tuned"
@@ -47,6 +47,14 @@ def per_joint(value: Any, name: str) -> np.ndarray:
     return arr
 
 
+def _per_row(arr: np.ndarray, n: int, width: int) -> np.ndarray:
+    """A per-joint parameter array, (width,) or one row per observation (n, width), as (1 or n, width)."""
+    rows = arr.reshape(-1, width)
+    if rows.shape[0] not in (1, n):
+        raise ValueError(f"this agent holds parameters for {rows.shape[0]} rows, got a batch of {n}")
+    return rows
+
+
 def _as_param(arr: np.ndarray) -> float | list[float]:
     """A per-joint array back as a scalar when both joints agree (for metrics and YAML)."""
     return float(arr[0]) if arr[0] == arr[1] else [float(arr[0]), float(arr[1])]
@@ -56,7 +64,8 @@ class FuzzyValveAgent(Agent):
     """Paper case 1: Table 1 per joint, joint 2 -> muscle A's valves, joint 1 -> muscle D's; B, C closed.
 
     Interpretation as in ``agents.paper_rules.fuzzy_valve_bits`` (DESIGN 5): the weighted vote of the
-    25 rules decides each bit. Actions are int8 (N, 8) in env order.
+    25 rules decides each bit. Actions are int8 (N, 8) in env order. The parameters are checked here,
+    once; ``act`` runs the numba kernel of ``fuzzy_valve_bits`` without re-checking them.
 
     Args:
         e_range: r of the error sets [rad] (NB / PB are full beyond -r / r); scalar or per joint.
@@ -76,6 +85,7 @@ class FuzzyValveAgent(Agent):
         self.e_range = per_joint(e_range, "e_range")
         self.edot_range = per_joint(edot_range, "edot_range")
         self.and_op = and_op
+        self._product = and_op == "product"
         self._inv = 1.0 / np.concatenate((self.e_range, self.edot_range))
 
     @property
@@ -85,16 +95,20 @@ class FuzzyValveAgent(Agent):
 
     def _act_batch(self, obs: np.ndarray) -> np.ndarray:
         e, e_dot = tracking_error(obs)
-        # Dividing by the per-joint ranges here and passing ranges of 1 is fuzzy_valve_bits' own scaling.
-        bits = fuzzy_valve_bits(e * self._inv[..., :2], e_dot * self._inv[..., 2:], 1.0, 1.0, self.and_op)
-        return bits.astype(np.int8)
+        out = np.empty((e.shape[0], 8), dtype=np.int8)
+        # fuzzy_valve_bits(e * inv_e, e_dot * inv_edot, 1.0, 1.0, and_op): the kernel multiplies by the
+        # per-joint inverse ranges (and divides by ranges of 1), with the same rounding.
+        valve_bits_into(e, e_dot, _per_row(self._inv, e.shape[0], 4), 1.0, 1.0, self._product, out)
+        return out
 
 
 class FuzzyPressureAgent(Agent):
     """Paper case 2: Table 2 by Mamdani inference per joint, as normalised (dp1, dp2) float32 actions.
 
     ``fuzzy_pressure_deltas`` gives dp [Pa] (dp1 = -M(e1, e1_dot) because pressurising D lowers
-    theta1, dp2 = +M(e2, e2_dot)); the action is dp / env_dp_max_pa clipped to [-1, 1].
+    theta1, dp2 = +M(e2, e2_dot)); the action is dp / env_dp_max_pa clipped to [-1, 1]. The parameters
+    are checked here, once; ``act`` runs the numba kernel of ``fuzzy_pressure_deltas`` without
+    re-checking them.
 
     Args:
         e_range: r of the error sets [rad]; scalar or per joint. Default 0.05 rad (2.9 deg).
@@ -118,6 +132,7 @@ class FuzzyPressureAgent(Agent):
         self.dp_max = per_joint(dp_max, "dp_max")
         self.env_dp_max_pa = float(per_joint(env_dp_max_pa, "env_dp_max_pa")[0])
         self.and_op = and_op
+        self._product = and_op == "product"
         self._inv = 1.0 / np.concatenate((self.e_range, self.edot_range))
         self._out_scale = self.dp_max / self.env_dp_max_pa  # Pa of a unit output -> action units
 
@@ -129,10 +144,13 @@ class FuzzyPressureAgent(Agent):
 
     def _act_batch(self, obs: np.ndarray) -> np.ndarray:
         e, e_dot = tracking_error(obs)
-        dp = fuzzy_pressure_deltas(e * self._inv[..., :2], e_dot * self._inv[..., 2:], 1.0, 1.0, 1.0,
-                                   self.and_op)
-        dp *= self._out_scale
-        return np.clip(dp, -1.0, 1.0, out=dp).astype(np.float32)
+        n = e.shape[0]
+        out = np.empty((n, 2), dtype=np.float32)
+        # clip(fuzzy_pressure_deltas(e * inv_e, e_dot * inv_edot, 1.0, 1.0, 1.0, and_op) * out_scale,
+        # -1, 1) as float32, in one kernel call with the same rounding.
+        pressure_deltas_into(e, e_dot, _per_row(self._inv, n, 4), 1.0, 1.0, self._product,
+                             _per_row(self._out_scale, n, 2), 1.0, out)
+        return out
 
 
 def stack_rows(members: list[Agent], rows_each: int) -> Agent:

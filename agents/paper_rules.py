@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .fuzzy import (BinaryVoteInference, FivePartition, MamdaniInference, _finite_array, _positive_float,
-                    rule_strengths)
+from .fuzzy import AND_OPS, BinaryVoteInference, FivePartition, MamdaniInference, _finite_array, _positive_float
+from .fuzzy_kernels import (mamdani_tables, partition_constants, pressure_kernel, valve_bits_kernel,
+                            vote_table)
 
 TABLE1_VALVE_BITS = np.array(
     [
@@ -49,6 +50,16 @@ _UNIT_PARTITION = FivePartition(1.0)  # inputs arrive divided by their ranges; o
 _VALVE_VOTE = BinaryVoteInference(TABLE1_VALVE_BITS)
 _PRESSURE_MAMDANI = MamdaniInference(TABLE2_PRESSURE, _UNIT_PARTITION)
 
+# The numba kernels (agents.fuzzy_kernels) compute what the numpy objects above do (those stay the
+# reference); their constant tables are taken from these objects.
+_PARTITION_CONSTANTS = partition_constants(_UNIT_PARTITION)
+_VOTES = vote_table(_VALVE_VOTE)
+_MAMDANI_TABLES = mamdani_tables(_PRESSURE_MAMDANI)
+#: env column of [joint, Table-1 bit]: joint 1's D bits -> in_D, out_D; joint 2's A bits -> in_A, out_A.
+_VALVE_COLUMNS = np.array([[-1, -1, 6, 7], [0, 1, -1, -1]], dtype=np.intp)
+_JOINT_SIGNS = np.array([-1.0, 1.0])  # dp1 = -M(e1, e1_dot), dp2 = +M(e2, e2_dot)
+_NO_SCALING = np.ones((1, 4))
+
 
 def fuzzy_valve_bits(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot_range: float,
                      and_op: str = "min") -> np.ndarray:
@@ -60,7 +71,8 @@ def fuzzy_valve_bits(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot_rang
     allowed into muscles B, C"). Pressurising A raises theta2 and pressurising D lowers theta1 (C raises
     it), so the literal D bits act the right way: a PB error (theta1 too low) exhausts D. Each bit is
     `BinaryVoteInference`'s weighted vote of the 25 rules (1 when the rules setting it carry >= half of
-    the total firing strength; a valve's in and out bits can both be 1 only on an exact tie).
+    the total firing strength; a valve's in and out bits can both be 1 only on an exact tie), computed
+    by the numba kernel ``agents.fuzzy_kernels.valve_bits_kernel``.
 
     Args:
         e: (N, 2) [joint 1, joint 2] tracking errors theta_desired - theta [rad].
@@ -72,10 +84,9 @@ def fuzzy_valve_bits(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot_rang
     Returns:
         (N, 8) uint8 in env order [in_A, out_A, in_B, out_B, in_C, out_C, in_D, out_D].
     """
-    bits = _VALVE_VOTE(_strengths(e, e_dot, e_range, edot_range, and_op)).reshape(-1, 2, 4)
-    out = np.zeros((bits.shape[0], 8), dtype=np.uint8)
-    out[:, 0:2] = bits[:, 1, 0:2]  # joint 2 -> in_A, out_A
-    out[:, 6:8] = bits[:, 0, 2:4]  # joint 1 -> in_D, out_D
+    e, e_dot, e_range, edot_range = _checked(e, e_dot, e_range, edot_range, and_op)
+    out = np.empty((e.shape[0], 8), dtype=np.uint8)
+    valve_bits_into(e, e_dot, _NO_SCALING, e_range, edot_range, and_op == "product", out)
     return out
 
 
@@ -89,6 +100,7 @@ def fuzzy_pressure_deltas(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot
     `MamdaniInference`'s default 61-point grid) over output sets spanning [-dp_max, dp_max]. Table 2 is odd
     (entry [i, j] = -entry [4-i, 4-j]) and the sets are mirror-symmetric, so -M(e1, e1_dot) =
     M(-e1, -e1_dot): the table applied to the error of the opposite sign (equal up to rounding).
+    Computed by the numba kernel ``agents.fuzzy_kernels.pressure_kernel``.
 
     Args:
         e: (N, 2) [joint 1, joint 2] tracking errors theta_desired - theta [rad].
@@ -102,19 +114,44 @@ def fuzzy_pressure_deltas(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot
         (N, 2) float64 [dp1, dp2] in Pa.
     """
     dp_max = _positive_float(dp_max, "dp_max")
-    dp = _PRESSURE_MAMDANI(_strengths(e, e_dot, e_range, edot_range, and_op)).reshape(-1, 2)
-    return dp * np.array([-dp_max, dp_max])
+    e, e_dot, e_range, edot_range = _checked(e, e_dot, e_range, edot_range, and_op)
+    out = np.empty((e.shape[0], 2))
+    pressure_deltas_into(e, e_dot, _NO_SCALING, e_range, edot_range, and_op == "product",
+                         np.array([[dp_max, dp_max]]), np.inf, out)
+    return out
 
 
-def _strengths(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot_range: float,
-               and_op: str) -> np.ndarray:
-    """Rule strengths (2N, 5, 5) of the rows (sample 0 joint 1, sample 0 joint 2, sample 1 joint 1, ...)."""
+def valve_bits_into(e: np.ndarray, e_dot: np.ndarray, mul: np.ndarray, e_div: float, edot_div: float,
+                    product: bool, out: np.ndarray) -> None:
+    """`fuzzy_valve_bits` of inputs (e * mul[:, :2]) / e_div, (e_dot * mul[:, 2:]) / edot_div into ``out``.
+
+    No validation (for callers that checked their arguments once, like the agents): e, e_dot (N, 2)
+    finite float64, mul (1 or N, 4) float64, e_div, edot_div > 0 floats, out (N, 8) integer.
+    """
+    valve_bits_kernel(e, e_dot, mul, e_div, edot_div, _PARTITION_CONSTANTS, product, _VOTES, _VALVE_COLUMNS, out)
+
+
+def pressure_deltas_into(e: np.ndarray, e_dot: np.ndarray, mul: np.ndarray, e_div: float, edot_div: float,
+                         product: bool, scale: np.ndarray, bound: float, out: np.ndarray) -> None:
+    """out = clip([-M(joint 1), M(joint 2)] * scale, -bound, bound) for inputs scaled as `valve_bits_into`.
+
+    M is `fuzzy_pressure_deltas`' Mamdani output on the unit output sets; scale (1 or N, 2) float64;
+    out (N, 2) float64 or float32. No validation (see `valve_bits_into`).
+    """
+    tables = _MAMDANI_TABLES
+    pressure_kernel(e, e_dot, mul, e_div, edot_div, _PARTITION_CONSTANTS, product, tables.rule_set,
+                    tables.segment, tables.curves, _JOINT_SIGNS, scale, bound, out)
+
+
+def _checked(e: np.ndarray, e_dot: np.ndarray, e_range: float, edot_range: float,
+             and_op: str) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """(e, e_dot) as C-contiguous float64 (N, 2) and the ranges as floats, or ValueError."""
     e = _finite_array(e, "e", ndim=2)
     e_dot = _finite_array(e_dot, "e_dot", ndim=2)
     if e.shape[1] != 2 or e_dot.shape != e.shape:
         raise ValueError(f"e and e_dot must both have shape (N, 2), got {e.shape} and {e_dot.shape}")
     e_range = _positive_float(e_range, "e_range")
     edot_range = _positive_float(edot_range, "edot_range")
-    scaled = np.concatenate(((e / e_range).ravel(), (e_dot / edot_range).ravel()))
-    mu = _UNIT_PARTITION.memberships(scaled)  # (4N, 5): e rows, then e_dot rows
-    return rule_strengths(mu[: e.size], mu[e.size:], and_op)
+    if and_op not in AND_OPS:
+        raise ValueError(f"and_op must be one of {AND_OPS}, got {and_op!r}")
+    return np.ascontiguousarray(e), np.ascontiguousarray(e_dot), e_range, edot_range
