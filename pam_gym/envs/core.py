@@ -16,8 +16,9 @@ import numpy as np
 from pam_gym.envs import observation as ob
 from pam_gym.envs.actions import pressure_commands
 from pam_gym.envs.config import EnvConfig
-from pam_gym.envs.features import KG_PER_NL, N_NOISE, TERM_NAMES, compute_features, count_toggles
-from pam_gym.sim import BAR_PA, N_INPUT, X_AIR, X_P, ArmBatch, holding_pressures, pack
+from pam_gym.envs import features as fe
+from pam_gym.envs.features import N_NOISE, TERM_NAMES, compute_features, count_toggles
+from pam_gym.sim import BAR_PA, N_INPUT, X_P, ArmBatch, holding_pressures, pack
 from pam_gym.sim.params import PamArmParams
 from pam_gym.tasks import make_task
 
@@ -71,8 +72,7 @@ class PamArmCore:
         self.obs = np.zeros((n, self.obs_size), dtype=np.float32)
         self.terms = np.zeros((n, len(TERM_NAMES)))
         self.reward = np.zeros(n)  # weighted sum of the terms
-        self.joint_err = np.zeros((n, 2))
-        self.ee_err = np.zeros(n)
+        self.diag = np.zeros((n, fe.N_DIAG))  # the info quantities, see features.DIAG_*
         self.contact = np.zeros((n, 2), dtype=np.bool_)
         self.weights = np.array([c.reward_weights[name] for name in TERM_NAMES])
         self._p_max_gauge = base.muscle.max_gauge_pa  # observation scale of the pressures
@@ -139,7 +139,7 @@ class PamArmCore:
     # ---- snapshots ---------------------------------------------------------------------------------
     _PER_ARM = ("q_des", "w_des", "noise", "t", "_queue", "p_cmd", "p_cmd_lo", "p_cmd_hi", "air_prev",
                 "valve_switches", "toggles",
-                "obs", "terms", "reward", "joint_err", "ee_err", "contact")
+                "obs", "terms", "reward", "diag", "contact")
 
     def get_state(self) -> dict:
         """A deep snapshot of everything that evolves (all arms), for :meth:`set_state`."""
@@ -202,28 +202,20 @@ class PamArmCore:
                          self.episode_steps, self.lookahead, self.noise, self.noise_scale,
                          c.angle_resolution_rad, c.pressure_resolution_pa, self._p_max_gauge,
                          self.air_prev, self.toggles, self.weights, self.obs, self.terms, self.reward,
-                         self.joint_err, self.ee_err, self.contact)
-
-    def air_used_nl(self) -> np.ndarray:
-        """Air drawn from the supply since reset [normal litres], shape (N,)."""
-        return self.batch.state[:, X_AIR] / KG_PER_NL
-
-    def desired_angles(self) -> np.ndarray:
-        """Desired joint angles [rad] of every arm at its current step, shape (N, 2) (a copy)."""
-        return self.q_des[np.arange(self.n), np.minimum(self.t, self.q_des.shape[1] - 1)]
+                         self.diag, self.contact)
 
     def info(self, i: int) -> dict:
-        """Diagnostics of arm i (copies, safe to keep)."""
-        x = self.batch.state[i]
+        """Diagnostics of arm i (fresh arrays, safe to keep)."""
+        d = self.diag[i].copy()  # one copy; the entries below are views of it
         return {
             "rewards": dict(zip(TERM_NAMES, self.terms[i].tolist())),
-            "joint_error": self.joint_err[i].copy(),
-            "ee_error": float(self.ee_err[i]),
-            "pressures": x[X_P:X_P + 4].copy(),
-            "air_used": float(x[X_AIR] / KG_PER_NL),
+            "joint_error": d[fe.DIAG_JOINT_ERROR],
+            "ee_error": float(d[fe.DIAG_EE_ERROR]),
+            "pressures": d[fe.DIAG_PRESSURES],
+            "air_used": float(d[fe.DIAG_AIR_NL]),
             "valve_switches": int(self.valve_switches[i]),
             "contact": self.contact[i].copy(),
             "time_s": float(self.t[i] * self.control_period_s),
-            "desired_angles": self.q_des[i, min(self.t[i], self.q_des.shape[1] - 1)].copy(),
-            "angles": x[0:2].copy(),
+            "desired_angles": d[fe.DIAG_DESIRED],
+            "angles": d[fe.DIAG_ANGLES],
         }

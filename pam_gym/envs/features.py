@@ -21,6 +21,11 @@ EE_SCALE_M = 0.01  # an end-effector error of 1 cm costs 1 per step
 AIR_SCALE_NL = 0.01  # 0.01 normal litres drawn in one step costs 1
 KG_PER_NL = RHO_ANR_KG_PER_M3 * 1e-3  # mass of one normal litre (ANR, ISO 8778) [kg]
 N_NOISE = 8  # standard normals per arm and step: angles (2), rates (2), pressures (4)
+#: Layout of the per-arm diagnostics row written by compute_features (the entries of info).
+DIAG_JOINT_ERROR, DIAG_PRESSURES = slice(0, 2), slice(2, 6)
+DIAG_DESIRED, DIAG_ANGLES = slice(6, 8), slice(8, 10)
+DIAG_EE_ERROR, DIAG_AIR_NL = 10, 11
+N_DIAG = 12
 
 
 @njit(cache=True, error_model="numpy")
@@ -31,8 +36,8 @@ def _quantise(x, res):
 @njit(cache=True, error_model="numpy")
 def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, noise, noise_scale,
                      angle_res, pressure_res, p_max_gauge, air_prev, toggles, weights,
-                     obs, terms, reward, joint_err, ee_err, contact):
-    """Fill obs, terms, joint_err, ee_err and contact for every arm i.
+                     obs, terms, reward, diag, contact):
+    """Fill obs, terms, reward, diag and contact for every arm i.
 
     state (N, N_STATE), params (N, N_PARAMS); q_des, w_des (N, H, 2) desired
     angles [rad] and rates [rad/s] on the control grid (index = step; held beyond H - 1); t (N,) step
@@ -41,8 +46,9 @@ def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, n
     (0 = off); p_max_gauge [Pa] pressure scale; air_prev (N,) air [kg] at the previous call, updated
     to the current air; toggles (N,) valve switches this step; weights (5,) reward weights. Outputs: obs
     (N, D) float32, terms (N, 5) raw reward terms, reward (N,) their weighted sum (summed in a fixed
-    order, so a batch gives the same bits as single arms), joint_err (N, 2) true theta_d - theta [rad],
-    ee_err (N,) [m], contact (N, 2) bool.
+    order, so a batch gives the same bits as single arms), diag (N, N_DIAG) the info quantities in the
+    layout of the DIAG_* slices (true joint errors theta_d - theta [rad], pressures [Pa abs], desired and
+    actual angles [rad], end-effector error [m], air drawn [NL]), contact (N, 2) bool.
     """
     n = state.shape[0]
     h = q_des.shape[1]
@@ -56,13 +62,21 @@ def compute_features(state, params, q_des, w_des, t, episode_steps, lookahead, n
         q1, q2 = x[X_THETA1], x[X_THETA1 + 1]
         qd1, qd2 = q_des[i, k, 0], q_des[i, k, 1]
         e1, e2 = qd1 - q1, qd2 - q2
-        joint_err[i, 0] = e1
-        joint_err[i, 1] = e2
+        d = diag[i]
+        d[0] = e1
+        d[1] = e2
+        for m in range(4):
+            d[2 + m] = x[X_P + m]
+        d[6] = qd1
+        d[7] = qd2
+        d[8] = q1
+        d[9] = q2
+        d[11] = x[X_AIR] / KG_PER_NL
         l1, l2 = P[I_L1], 2.0 * P[I_LC2]
         dx = l1 * (math.cos(qd1) - math.cos(q1)) + l2 * (math.cos(qd1 + qd2) - math.cos(q1 + q2))
         dy = l1 * (math.sin(qd1) - math.sin(q1)) + l2 * (math.sin(qd1 + qd2) - math.sin(q1 + q2))
         ee = math.sqrt(dx * dx + dy * dy)
-        ee_err[i] = ee
+        d[10] = ee
         c1 = q1 < P[I_TH_MIN1] or q1 > P[I_TH_MAX1]
         c2 = q2 < P[I_TH_MIN2] or q2 > P[I_TH_MAX2]
         contact[i, 0] = c1
