@@ -23,7 +23,7 @@ warnings and numpy floating-point errors), and after every step the script check
   The end stops are stiff springs (2000 N m/rad with Hunt-Crossley damping), not hard limits, so a
   link that hits one at speed goes a little beyond, and the elbow whipping at 10-14 rad/s drives
   the shoulder into its stop. Measured over a full default soak (10 M steps, seed 0): 7.10 deg
-  (joint 1, pressure mode; 6.87 deg after 1 M steps), so the bound of 10 deg leaves a 40 % margin.
+  (joint 1, pressure mode), so the bound of 10 deg leaves a 40 % margin.
 
 It prints a short report, writes it as JSON with ``--out``, and exits with status 1 if a check fails.
 ``tests/test_soak_short.py`` runs :func:`soak` for 100k steps in ``make test``.
@@ -72,11 +72,11 @@ def _compression_bound() -> float:
 COMPRESSION_BOUND = _compression_bound()
 #: Bound on the end-stop penetration [deg] beyond the joint limits.
 PENETRATION_BOUND_DEG = 10.0
-#: Figures of one full default run (10 M steps, 4096 envs, seed 0, 228 s on 2 loaded cores), for reference.
-#: The pressure figures are outside the band: see the notes in tests/test_soak_short.py.
+#: Figures of one full default run (10 M steps, 4096 envs, seed 0, 152 s on 2 cores shared with a
+#: training run), for reference.
 MEASURED = {
-    "valves": {"min_p_over_p_atm": 0.6170, "max_p_over_p_supply": 1.2180, "max_penetration_deg": (4.781, 2.142)},
-    "pressure": {"min_p_over_p_atm": 1.0000, "max_p_over_p_supply": 1.0841, "max_penetration_deg": (7.100, 4.156)},
+    "valves": {"min_p_over_p_atm": 0.9969, "max_p_over_p_supply": 1.2180, "max_penetration_deg": (4.781, 2.142)},
+    "pressure": {"min_p_over_p_atm": 1.0000, "max_p_over_p_supply": 1.0000, "max_penetration_deg": (7.095, 3.647)},
 }
 #: Mean number of control steps a random command is held.
 HOLD_STEPS = 10.0
