@@ -60,6 +60,19 @@ def _as_param(arr: np.ndarray) -> float | list[float]:
     return float(arr[0]) if arr[0] == arr[1] else [float(arr[0]), float(arr[1])]
 
 
+def _init_fuzzy(agent: Agent, control: str, e_range: Any, edot_range: Any, and_op: str) -> None:
+    """Check the control mode and AND op of a paper fuzzy agent and set its input ranges."""
+    if agent.control != control:
+        raise ValueError({"valves": "fuzzy-valve needs control='valves' (MultiBinary(8)); use fuzzy-pressure",
+                          "pressure": "fuzzy-pressure needs control='pressure' (Box(2,)); use fuzzy-valve"}[control])
+    if and_op not in ("min", "product"):
+        raise ValueError(f"and_op must be 'min' or 'product', got {and_op!r}")
+    agent.e_range = per_joint(e_range, "e_range")
+    agent.edot_range = per_joint(edot_range, "edot_range")
+    agent.and_op = and_op
+    agent._product = and_op == "product"
+
+
 class FuzzyValveAgent(Agent):
     """Paper case 1: Table 1 per joint, joint 2 -> muscle A's valves, joint 1 -> muscle D's; B, C closed.
 
@@ -78,14 +91,7 @@ class FuzzyValveAgent(Agent):
                  e_range: Any = VALVE_DEFAULTS["e_range"], edot_range: Any = VALVE_DEFAULTS["edot_range"],
                  and_op: str = "min") -> None:
         super().__init__(observation_space, action_space)
-        if self.control != "valves":
-            raise ValueError("fuzzy-valve needs control='valves' (MultiBinary(8)); use fuzzy-pressure")
-        if and_op not in ("min", "product"):
-            raise ValueError(f"and_op must be 'min' or 'product', got {and_op!r}")
-        self.e_range = per_joint(e_range, "e_range")
-        self.edot_range = per_joint(edot_range, "edot_range")
-        self.and_op = and_op
-        self._product = and_op == "product"
+        _init_fuzzy(self, "valves", e_range, edot_range, and_op)
         self._inv = 1.0 / np.concatenate((self.e_range, self.edot_range))
 
     @property
@@ -123,16 +129,9 @@ class FuzzyPressureAgent(Agent):
                  dp_max: Any = PRESSURE_DEFAULTS["dp_max"], env_dp_max_pa: float = ENV_DP_MAX_PA,
                  and_op: str = "min") -> None:
         super().__init__(observation_space, action_space)
-        if self.control != "pressure":
-            raise ValueError("fuzzy-pressure needs control='pressure' (Box(2,)); use fuzzy-valve")
-        if and_op not in ("min", "product"):
-            raise ValueError(f"and_op must be 'min' or 'product', got {and_op!r}")
-        self.e_range = per_joint(e_range, "e_range")
-        self.edot_range = per_joint(edot_range, "edot_range")
+        _init_fuzzy(self, "pressure", e_range, edot_range, and_op)
         self.dp_max = per_joint(dp_max, "dp_max")
         self.env_dp_max_pa = float(per_joint(env_dp_max_pa, "env_dp_max_pa")[0])
-        self.and_op = and_op
-        self._product = and_op == "product"
         self._inv = 1.0 / np.concatenate((self.e_range, self.edot_range))
         self._out_scale = self.dp_max / self.env_dp_max_pa  # Pa of a unit output -> action units
 
