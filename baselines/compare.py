@@ -72,7 +72,11 @@ def agent_spec(name: str, models: dict[str, Path]) -> dict:
         params = {"path": str(folder / "model.zip"), "algo": cfg["algo"]}
         if (folder / "vecnormalize.pkl").is_file():
             params["vecnormalize"] = str(folder / "vecnormalize.pkl")
-        env_kwargs = {k: v for k, v in (cfg.get("env_kwargs") or {}).items() if k not in ("control", "task_kwargs")}
+        # Every agent is scored on the same envs with the env's default reward: a model trained with other
+        # reward weights (e.g. a larger air penalty) is not scored with them. Other training kwargs
+        # (look-ahead, control rate, ...) define the interface the model expects and are kept.
+        env_kwargs = {k: v for k, v in (cfg.get("env_kwargs") or {}).items()
+                      if k not in ("control", "task_kwargs", "reward_weights")}
         return {"name": name, "agent": "sb3", "control": cfg["control"], "params": params,
                 "env_kwargs": env_kwargs, "learned": True, "folder": str(folder), "config": cfg}
     raise SystemExit(f"error: unknown agent {name!r}; known: {sorted(CLASSICAL) + sorted(models)}")
@@ -202,8 +206,7 @@ def _bars(out: Path, results: dict, specs: dict, metric: str, ylabel: str, fname
     for k, (key, (_, label)) in enumerate(TARGETS.items()):
         vals = [results[n][key]["summary"][metric] for n in names]
         ax.bar(x + (k - 0.5) * 0.4, vals, 0.4, label=label, color=f"C{k}")
-    ax.set_xticks(x, [f"{n}\n({specs[n]['control']})" if specs[n]['control'] not in n else n for n in names],
-                  rotation=35, ha="right", fontsize=8)
+    ax.set_xticks(x, [f"{n}\n({specs[n]['control']})" for n in names], rotation=35, ha="right", fontsize=8)
     ax.set(ylabel=ylabel, title=title)
     if log:
         ax.set_yscale("log")
@@ -226,9 +229,12 @@ def learning_curves(out: Path, results: dict, specs: dict) -> str | None:
                 ax1.plot(t, ev["paper_rms_deg"], f"C{i}--", lw=0.8, label=f"{n} paper line")
             ax2.plot(t, np.mean(ev["results"], axis=1), f"C{i}", label=n)
     refs = [r for r in ("fuzzy-valve", "fuzzy-valve-tuned", "fuzzy-pressure", "fuzzy-pressure-tuned") if r in results]
-    for j, r in enumerate(refs):
-        ax1.axhline(results[r]["heldout"]["summary"]["rms_deg"], color=f"C{len(learned) + j}", ls=":", lw=1,
-                    label=f"{r} held-out")
+    styles = {"fuzzy-valve": ("k", ":"), "fuzzy-valve-tuned": ("k", "-."),
+              "fuzzy-pressure": ("0.55", ":"), "fuzzy-pressure-tuned": ("0.55", "-.")}
+    for r in refs:
+        color, ls = styles[r]
+        ax1.axhline(results[r]["heldout"]["summary"]["rms_deg"], color=color, ls=ls, lw=1.2,
+                    label=f"{r} held-out (compare)")
     ax1.set(xlabel="env steps [M]", ylabel="RMS joint error [deg]", yscale="log",
             title="Evaluation during training (deterministic)")
     ax2.set(xlabel="env steps [M]", ylabel="mean held-out return", yscale="symlog", title="Held-out return")

@@ -477,7 +477,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--vec", default="native", choices=VEC_KINDS,
                    help="native: PamArmSB3VecEnv, one kernel call per step (default); dummy/subproc: SB3's")
     p.add_argument("--out", default=None, help="output folder (default runs/<algo>-<control>)")
-    p.add_argument("--hp", nargs="*", default=[], metavar="KEY=VALUE", help="hyperparameter overrides (YAML values)")
+    p.add_argument("--hp", nargs="*", action="extend", default=[], metavar="KEY=VALUE",
+                   help="hyperparameter overrides (YAML values); repeatable")
     p.add_argument("--hyperparams", default=None, help="YAML file instead of baselines/hyperparams/<algo>.yml")
     p.add_argument("--eval-freq", type=int, default=None, help="env steps between evaluations")
     p.add_argument("--n-eval-episodes", type=int, default=None)

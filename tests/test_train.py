@@ -160,6 +160,8 @@ def test_overrides_and_kwargs():
     assert train.normalize_kwargs({"normalize": False}) is None
     with pytest.raises(SystemExit):
         train.apply_overrides({}, ["no_equals_sign"])
+    args = train.parse_args(["--algo", "ppo", "--control", "valves", "--hp", "a=1", "--hp", "b=2", "c=3"])
+    assert args.hp == ["a=1", "b=2", "c=3"]  # repeated --hp options accumulate
 
 
 def test_heldout_eval_targets():

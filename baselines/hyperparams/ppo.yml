@@ -1,8 +1,9 @@
 # PPO for PamArm (rl-baselines3-zoo style: "<env id>-<control>" -> hyperparameters).
 # Keys: constructor arguments of stable_baselines3.PPO, or baselines.train.TRAIN_KEYS.
 # Floats need a dot (3.0e-4): yaml.safe_load reads "3e-4" as a string. "lin_<x>": linear decay to 0.
-# Budgets: at most 30 min on the 2-core machine (measured: valves 10M steps in 26 min at 6.4k fps
-# while other jobs shared the cores; the pressure-mode simulation is slower per step).
+# Budgets: at most 30 min on the 2-core machine, measured with other jobs sharing the cores:
+# valves 10M steps in 15.5-26 min (10.7k-6.4k fps), pressure 7M in 23 min (5.0k fps; the pressure-mode
+# simulation costs more per step). Learned valve policies: see docs/rl_baselines.md.
 PamArmRandom-v0-valves: &ppo_valves
   n_envs: 64
   n_timesteps: 10000000

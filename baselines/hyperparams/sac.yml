@@ -9,7 +9,7 @@ PamArmRandom-v0-pressure: &sac_pressure
   n_timesteps: 2400000
   policy: MlpPolicy
   normalize: {norm_obs: true, norm_reward: true}
-  learning_rate: 1.0e-3
+  learning_rate: lin_1.0e-3
   buffer_size: 500000
   learning_starts: 10000
   batch_size: 256
