@@ -3,8 +3,9 @@
     python -m baselines.demo [--out results/paper] [--no-plots]      (make demo)
 
 Evaluates on paper_line (deterministic, one episode each; ``baselines.evaluate``): the paper's fuzzy
-controllers fuzzy-valve (case 1) and fuzzy-pressure (case 2), their tuned versions, and pid and
-fuzzy-pid in both control modes. Each run writes ``<out>/<label>/metrics.json`` and the figures
+controllers fuzzy-valve (case 1) and fuzzy-pressure (case 2), their tuned versions, pid and
+fuzzy-pid in both control modes, and the trained policies committed in ``models/`` (loaded as in
+``baselines.compare``; they need the ``sb3`` extra, which ``make`` installs). Each run writes ``<out>/<label>/metrics.json`` and the figures
 (``baselines.plots``); the table goes to stdout and ``<out>/table.md``.
 
 ``markdown_table(rows)`` takes any list of ``(label, metrics)`` (``metrics`` as returned by
@@ -18,6 +19,7 @@ import argparse
 import time
 from pathlib import Path
 
+from baselines.compare import agent_spec, model_dirs
 from baselines.evaluate import evaluate
 
 #: Max joint tracking errors the paper reports for the straight line (section 5), [joint 1, joint 2] deg.
@@ -69,11 +71,11 @@ def markdown_table(rows: list[tuple[str, dict]]) -> str:
 
 
 def demo_rows(results: dict[str, dict]) -> list[tuple[str, dict]]:
-    """Paper rows followed by our runs of the same control mode, valves first."""
+    """Paper rows followed by our runs of the same control mode (in run order), valves first."""
     rows = []
     for control in ("valves", "pressure"):
         rows.append(PAPER_ROWS[control])
-        rows += [(label, results[label]) for label, _, c in DEMO_RUNS if c == control and label in results]
+        rows += [(label, m) for label, m in results.items() if m["control"] == control]
     return rows
 
 
@@ -91,6 +93,12 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
                                       out=out / label, plots=not args.no_plots, label=label)
         except FileNotFoundError as exc:  # a tuned YAML not created yet
             print(f"skipped {label}: {exc}")
+    models = model_dirs()
+    for name in models:
+        spec = agent_spec(name, models)
+        results[name] = evaluate(spec["agent"], control=spec["control"], task="paper_line", episodes=1, seed=0,
+                                 agent_params=spec["params"], env_kwargs=spec["env_kwargs"], out=out / name,
+                                 plots=not args.no_plots, label=name)
     table = markdown_table(demo_rows(results))
     (out / "table.md").write_text(
         "Paper line (eq. 11), one 1 s episode at 100 Hz; max / RMS over the 100 control steps.\n\n" + table + "\n")
