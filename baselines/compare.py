@@ -15,7 +15,7 @@ its label). Each is run through ``baselines.evaluate.evaluate`` on
 
 Writes into ``--out`` (default results/compare), atomically: ``table.md`` (RMS and max joint error,
 end-effector RMS error, air, valve switches, return; the command that produced it; the goal check),
-``metrics.json`` (every number), and the plots ``tracking_error.png``, ``air_used.png``,
+``metrics.json`` (every number), and the plots ``tracking_error.png``, ``air_used.png``, ``net_air_used.png``,
 ``valve_switches.png``, ``learning_curves.png`` (from each model's evaluations.npz).
 """
 
@@ -88,6 +88,52 @@ def _combined(rms_pair) -> float:
     return float(np.sqrt(np.mean(r ** 2)))
 
 
+def stored_air_nl(pressures_pa: np.ndarray, q_rad: np.ndarray, params) -> np.ndarray:
+    """Air held in the four muscles [normal litres] per arm: sum of p V / (R T) over A-D, in NL.
+
+    ``pressures_pa`` (K, 4) absolute, ``q_rad`` (K, 2) joint angles, ``params`` a PamArmParams; the
+    volumes come from the simulator's own muscle geometry (paper eq. 10) at the muscles' lengths.
+    """
+    from pam_gym.envs.features import KG_PER_NL
+    from pam_gym.sim import pack
+    from pam_gym.sim.muscle import geometry, length
+    from pam_gym.sim.params import R_AIR_J_PER_KG_K
+    P = pack(params)
+    rt = R_AIR_J_PER_KG_K * params.pneumatic.temperature_k
+    out = np.zeros(pressures_pa.shape[0])
+    for k in range(pressures_pa.shape[0]):
+        for i in range(4):
+            volume, _ = geometry(length(i, q_rad[k, 0], q_rad[k, 1], P), P)
+            out[k] += pressures_pa[k, i] * volume / rt / KG_PER_NL
+    return out
+
+
+def net_air(spec: dict, task: str, episodes: int, seed: int, drawn_nl: float) -> dict:
+    """Air drawn minus the change of the air stored in the muscles over the episode (means, NL).
+
+    The env's ``air_used`` counts what the supply delivers; a policy can also spend the initial
+    charge (B and C start at the co-contraction pressure) by venting, or end with more stored than it
+    started with. Replays the same episodes through ``baselines.evaluate``'s ``make_env`` and
+    ``run_episodes`` and checks that they reproduce ``drawn_nl``.
+    """
+    import agents
+    from baselines.evaluate import make_env, run_episodes
+    env, _ = make_env(spec["control"], task, "test", episodes, spec["env_kwargs"])
+    try:
+        params = dict(spec["params"])
+        if spec["agent"].startswith("fuzzy-pressure") and spec["control"] == "pressure":
+            params.setdefault("env_dp_max_pa", env.config.dp_max_pa)  # as baselines.evaluate does
+        rec = run_episodes(agents.make(spec["agent"], env, **params), env, seed)
+        base = env.config.base_params
+    finally:
+        env.close()
+    if not np.isclose(rec["air_used_nl"].mean(), drawn_nl, rtol=1e-9, atol=1e-12):
+        raise RuntimeError(f"{spec['name']}: replay drew {rec['air_used_nl'].mean()} NL, evaluate {drawn_nl}")
+    q = rec["desired"] - rec["error"]  # (T+1, K, 2) actual angles
+    change = stored_air_nl(rec["pressures"][-1], q[-1], base) - stored_air_nl(rec["pressures"][0], q[0], base)
+    return {"stored_change_nl": float(change.mean()), "net_air_nl": float(np.mean(rec["air_used_nl"] - change))}
+
+
 def evaluate_agent(spec: dict, episodes: int, seed: int) -> dict:
     """Metrics of one agent on both targets (``baselines.evaluate.evaluate``), plus summary numbers."""
     from baselines.evaluate import evaluate
@@ -110,19 +156,20 @@ def evaluate_agent(spec: dict, episodes: int, seed: int) -> dict:
         }
         if rms_ep is not None:
             m["summary"]["rms_deg_per_episode_sd"] = float(np.std(rms_ep))
+        m["summary"].update(net_air(spec, task, k, seed, float(m["air_used_nl"])))
         out[key] = m
     return out
 
 
 def _row(name: str, control: str, s: dict) -> str:
     return (f"| {name} | {control} | {s['rms_deg']:.3f} | {s['rms_j1_deg']:.3f} / {s['rms_j2_deg']:.3f} | "
-            f"{s['max_deg']:.2f} | {s['ee_rms_mm']:.2f} | {s['air_nl']:.3f} | {s['switches']:.1f} | "
-            f"{s['return']:.1f} |")
+            f"{s['max_deg']:.2f} | {s['ee_rms_mm']:.2f} | {s['air_nl']:.3f} | {s['net_air_nl']:.3f} | "
+            f"{s['switches']:.1f} | {s['return']:.1f} |")
 
 
 HEADER = ("| agent | control | RMS joint error [deg] | RMS j1 / j2 [deg] | max joint error [deg] | "
-          "EE RMS error [mm] | air [NL] | valve switches | return |\n"
-          "|---|---|---:|---:|---:|---:|---:|---:|---:|")
+          "EE RMS error [mm] | air [NL] | net air [NL] | valve switches | return |\n"
+          "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
 
 
 def goal_check(results: dict, specs: dict) -> list[str]:
@@ -139,15 +186,19 @@ def goal_check(results: dict, specs: dict) -> list[str]:
         for n in learned:
             s = results[n]["heldout"]["summary"]
             verdicts = []
-            ok_all = True
+            ok_all = ok_net = True
             for r in refs:
                 rs = results[r]["heldout"]["summary"]
                 rms_ok, air_ok = s["rms_deg"] < rs["rms_deg"], s["air_nl"] <= rs["air_nl"]
+                net_ok = s["net_air_nl"] <= rs["net_air_nl"]
                 ok_all &= rms_ok and air_ok
+                ok_net &= rms_ok and net_ok
                 verdicts.append(f"vs {r}: RMS {s['rms_deg']:.3f} vs {rs['rms_deg']:.3f} deg "
                                 f"({'better' if rms_ok else 'not better'}), air {s['air_nl']:.3f} vs "
-                                f"{rs['air_nl']:.3f} NL ({'no more' if air_ok else 'more'})")
-            lines.append(f"- {control}, {n}: goal {'MET' if ok_all else 'NOT met'} -- " + "; ".join(verdicts))
+                                f"{rs['air_nl']:.3f} NL ({'no more' if air_ok else 'more'}), net air "
+                                f"{s['net_air_nl']:.3f} vs {rs['net_air_nl']:.3f} NL ({'no more' if net_ok else 'more'})")
+            lines.append(f"- {control}, {n}: goal {'MET' if ok_all else 'NOT met'} on air drawn, "
+                         f"{'MET' if ok_net else 'NOT met'} on net air -- " + "; ".join(verdicts))
     return lines
 
 
@@ -157,8 +208,11 @@ def write_table(out: Path, results: dict, specs: dict, episodes: int, seed: int,
              f"Held-out: {episodes} trajectories of PamArmRandom-v0's test split (task_kwargs={{\"split\": \"test\"}}), "
              f"sub-env seeds {seed}..{seed + episodes - 1}, identical for every agent; paper line: PamArm-v0, one "
              f"episode (deterministic). Errors are the env's true joint errors after each step; RMS joint error "
-             f"is over both joints and all steps, sqrt((RMS1^2 + RMS2^2) / 2); air and valve switches are per "
-             f"episode; return is the env's default reward summed over the episode.", ""]
+             f"is over both joints and all steps, sqrt((RMS1^2 + RMS2^2) / 2); air (drawn from the supply, the "
+             f"env's `air_used`) and valve switches are per episode; net air is air drawn minus the change "
+             f"of the air stored in the four muscles over the episode (p V / (R T) with the simulator's "
+             f"muscle volumes), which counts venting the initial charge as air used; return is the env's "
+             f"default reward summed over the episode.", ""]
     for key, (_, title) in TARGETS.items():
         parts += [f"## {title[0].upper() + title[1:]}", "", HEADER]
         for n, r in results.items():
@@ -247,7 +301,10 @@ def learning_curves(out: Path, results: dict, specs: dict) -> str | None:
 def make_plots(out: Path, results: dict, specs: dict) -> list[str]:
     names = [_bars(out, results, specs, "rms_deg", "RMS joint error [deg]", "tracking_error.png",
                    "Tracking error (lower is better)", log=True),
-             _bars(out, results, specs, "air_nl", "air drawn per episode [NL]", "air_used.png", "Air used"),
+             _bars(out, results, specs, "air_nl", "air drawn per episode [NL]", "air_used.png",
+                   "Air drawn from the supply (the env's air_used)"),
+             _bars(out, results, specs, "net_air_nl", "net air per episode [NL]", "net_air_used.png",
+                   "Net air: drawn minus the change of the air stored in the muscles"),
              _bars(out, results, specs, "switches", "valve state changes per episode", "valve_switches.png",
                    "Valve switches")]
     lc = learning_curves(out, results, specs)

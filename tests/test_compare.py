@@ -86,7 +86,7 @@ def test_compare_writes_table_and_plots(models_dir, tmp_path):
     assert "RMS joint error [deg]" in table and "air [NL]" in table and "valve switches" in table
     assert "valves, ppo-valves: goal" in table  # checked against fuzzy-valve
     assert "| ppo-valves | ppo | PamArmRandom-v0 |" in table
-    for png in ("tracking_error.png", "air_used.png", "valve_switches.png", "learning_curves.png"):
+    for png in ("tracking_error.png", "air_used.png", "net_air_used.png", "valve_switches.png", "learning_curves.png"):
         assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     data = json.loads((out / "metrics.json").read_text())
     assert set(data["agents"]) == set(names) == set(payload["agents"])

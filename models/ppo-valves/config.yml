@@ -56,28 +56,29 @@ versions:
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
   numpy: 2.4.6
-command: python -m baselines.train --algo ppo --control valves --out runs/ppo-valves
+  git: bc8b8d4-dirty
+command: python -m baselines.train --algo ppo --control valves --out runs/ppo-valves-v2
   --no-progress
 status: finished
 runs:
 - from_timesteps: 0
   to_timesteps: 10002432
-  wall_s: 1575.0
-  fps: 6350.9
+  wall_s: 940.0
+  fps: 10641.3
   interrupted: false
 num_timesteps: 10002432
-train_wall_s: 1575.0
+train_wall_s: 940.0
 final_eval:
-  results: -33.08462398927311
+  results: -14.532496233001686
   ep_lengths: 200.0
-  rms_deg: 0.26476221763353336
-  max_deg: 0.629413296555992
-  ee_rms_mm: 3.5749382579302713
-  air_nl: 2.056675302165652
-  switches: 215.55
-  paper_return: -22.166306066038313
-  paper_rms_deg: 0.30662651688356923
-  paper_max_deg: 0.6029950721653595
-  paper_ee_rms_mm: 3.246673220730272
-  paper_air_nl: 1.5465036894067705
-  paper_switches: 91.0
+  rms_deg: 0.1377306531933582
+  max_deg: 0.3741774884186484
+  ee_rms_mm: 1.7919185500445187
+  air_nl: 1.6644828547166477
+  switches: 221.65
+  paper_return: -7.324968330135098
+  paper_rms_deg: 0.1038533693533999
+  paper_max_deg: 0.21566473926291876
+  paper_ee_rms_mm: 1.211044908249599
+  paper_air_nl: 1.1121978678255768
+  paper_switches: 97.0
