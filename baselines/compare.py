@@ -22,13 +22,11 @@ end-effector RMS error, air, valve switches, return; the command that produced i
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import shlex
 import sys
 import time
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import yaml

@@ -6,7 +6,6 @@ tiny rollouts/buffers so that the whole file stays within a few tens of seconds.
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
