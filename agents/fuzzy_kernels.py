@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from agents.fuzzy import BinaryVoteInference, FivePartition, MamdaniInference
-from pam_gym.jit import kernel
+from pam_gym.jit import allocating_kernel, kernel
 
 _EPS = float(np.finfo(np.float64).eps)
 
@@ -206,7 +206,7 @@ def _set_strengths(ka, a0, a1, kb, b0, b1, product, rule_set, w_set, lane):
     return k_lo, k_hi
 
 
-@kernel
+@allocating_kernel
 def pressure_kernel(e, e_dot, mul, e_div, edot_div, part, product, rule_set, segment, curves, sign, scale, bound, out):
     """Table-2 Mamdani centroid M per joint of each row: out[n, j] = clip((M sign[j]) scale[., j], +-bound).
 

@@ -5,8 +5,10 @@ numba's on-disk cache honest.
 volume, a determinant or a pressure that the physics keeps positive); ``cache=True`` stores machine
 code beside the sources so later processes start fast. The small scalar helpers (``inline``) are
 inlined into their callers at numba's IR level: called through a function boundary, their argument
-passing costs more than their arithmetic. Every ``njit`` of pam_gym and agents goes through this
-module.
+passing costs more than their arithmetic. ``kernel`` and ``parallel_kernel`` compile without numba's
+runtime (``_nrt=False``): they allocate nothing, and the arrays they hand to the inlined helpers then
+carry no reference counts (``allocating_kernel`` is for the one that does allocate). Every ``njit``
+of pam_gym and agents goes through this module.
 
 numba's ``cache=True`` checks only the source file of the cached function itself, so a kernel that
 inlines code or reads constants from another module (the integrator calls the muscle, valve and arm
@@ -71,5 +73,11 @@ def drop_stale_numba_cache() -> bool:
 drop_stale_numba_cache()
 
 inline = njit(cache=True, error_model="numpy", inline="always")
-kernel = njit(cache=True, error_model="numpy")
-parallel_kernel = njit(cache=True, error_model="numpy", parallel=True)
+#: Kernels allocate nothing (every array comes from the caller), so numba's runtime is switched off:
+#: the arrays passed between the inlined helpers then carry no reference counting. Each helper call
+#: that takes an array would otherwise add an atomic increment and decrement; in the integrator that
+#: was ~30 % of the time (the results are bit-identical: only bookkeeping goes). A kernel that did
+#: allocate fails to compile with "NRT required but not enabled"; it would take ``allocating_kernel``.
+kernel = njit(cache=True, error_model="numpy", _nrt=False)
+parallel_kernel = njit(cache=True, error_model="numpy", parallel=True, _nrt=False)
+allocating_kernel = njit(cache=True, error_model="numpy")

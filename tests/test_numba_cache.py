@@ -50,3 +50,24 @@ def test_editing_a_constant_in_another_module_recompiles_the_kernels_that_use_it
     second, _ = _probe(tmp_path)
     assert first != 0.0 and second != first
     assert abs(second) < abs(first)  # the rate is now divided by 1000 rad/s
+
+
+def test_the_hot_kernels_run_without_numbas_reference_counting():
+    """The integrator's and the features' kernels compile with numba's runtime off (pam_gym/jit.py):
+    with it on, every array handed to an inlined helper costs an atomic increment and decrement, which
+    made the integrator ~1.4x slower. A kernel moved to another decorator would silently lose that."""
+    from pam_gym.envs import actions, features
+    from pam_gym.sim import gas, integrator
+
+    hot = [
+        integrator.step_serial,
+        integrator.step_parallel,
+        integrator.rk4_substep,
+        features.compute_features,
+        features.compute_features_parallel,
+        features.count_toggles,
+        actions.pressure_commands,
+        gas.pressures_of,
+    ]
+    with_runtime = [k.__name__ for k in hot if k.targetoptions.get("_nrt", True)]
+    assert not with_runtime, f"kernels compiled with numba's reference counting: {with_runtime}"

@@ -132,6 +132,11 @@ class PamArmEnv(gym.Env):
       terms as ``info["reward_<term>"]``, for clients such as batched TorchRL that need flat keys).
 
     ## Version History
+    - v0 (pam-gym 0.3.1): the same model, computed faster. The right-hand side forms each muscle's
+      braid-filling pressure once (m (R T) (1 / V)), evaluates the energy equation of a taut muscle in
+      its closed form and the valves' temperature correction once per muscle; the kernels run without
+      numba's reference counting. Trajectories differ from 0.3.0 by rounding only (over 200 steps of
+      random actions: |d theta| <= 4e-15 rad, |d p| <= 4e-10 Pa). Goldens regenerated.
     - v0 (pam-gym 0.3.0): the hardware dynamics of docs/model.md, on by default (``params="paper"``
       turns them off): braid friction (a Dahl hysteron, loops 10 % of the pull wide), the gas energy
       equation with wall heat transfer (1 s), valves that ramp open and shut over 4 ms with a 4 ms

@@ -37,7 +37,7 @@ from pam_gym.jit import inline
 
 from . import muscle
 from .smooth import excess_for_gauge, soft_clip
-from .thermo import CP_AIR_J_PER_KG_K, gas_rates
+from .thermo import CP_AIR_J_PER_KG_K, filled_gas_rates
 from .params import (
     I_B1,
     I_B2,
@@ -59,6 +59,7 @@ from .params import (
     I_MU_FRICTION,
     I_REG_FLOW,
     I_REG_GAIN,
+    I_ROOT_T_WALL,
     I_RT_PER_V_SUPPLY,
     I_T_WALL,
     I_VALVE_IN,
@@ -71,7 +72,7 @@ from .params import (
     I_W_SLACK,
     R_AIR_J_PER_KG_K,
 )
-from .valve import mass_flow
+from .valve import mass_flow_rooted, temperature_root
 
 X_THETA1, X_THETA2, X_OMEGA1, X_OMEGA2 = 0, 1, 2, 3
 X_M = 4  # gas masses [kg] of A, B, C, D at X_M .. X_M + 3
@@ -141,13 +142,18 @@ def mass_matrix(cos2, P):
 @inline
 def valve_flows(i, p, t, u, P, x):
     """Mass flows [kg/s] through muscle i's inlet (from the supply, + into the muscle) and exhaust (+ out
-    to the atmosphere) at openings u[2i], u[2i+1], and the enthalpy they bring in [W]."""
+    to the atmosphere) at openings u[2i], u[2i+1], and the enthalpy they bring in [W]; p [Pa abs] and
+    t [K] are the muscle's gas. A muscle with both valves shut costs one comparison each."""
+    if u[2 * i] == 0.0 and u[2 * i + 1] == 0.0:
+        return 0.0, 0.0, 0.0
+    root_wall = P[I_ROOT_T_WALL]  # the supply and the atmosphere are at the wall temperature
+    root_t = root_wall if t == P[I_T_WALL] else temperature_root(t)
     m_in = 0.0
     m_out = 0.0
     if u[2 * i] != 0.0:
-        m_in = u[2 * i] * mass_flow(x[X_SUPPLY], P[I_T_WALL], p, t, P, I_VALVE_IN)
+        m_in = u[2 * i] * mass_flow_rooted(x[X_SUPPLY], root_wall, p, root_t, P, I_VALVE_IN)
     if u[2 * i + 1] != 0.0:
-        m_out = u[2 * i + 1] * mass_flow(p, t, P[I_P_ATM], P[I_T_WALL], P, I_VALVE_OUT)
+        m_out = u[2 * i + 1] * mass_flow_rooted(p, root_t, P[I_P_ATM], root_wall, P, I_VALVE_OUT)
     # each flow carries the enthalpy of its upstream side
     h_in = CP_AIR_J_PER_KG_K * ((P[I_T_WALL] if m_in > 0.0 else t) * m_in - (t if m_out > 0.0 else P[I_T_WALL]) * m_out)
     return m_in, m_out, h_in
@@ -171,9 +177,12 @@ def rhs(x, u, mode, P, dx):
         hdot = dh_dth * (w2 if i < 2 else w1)
         h = muscle.length(i, th1, th2, P)
         v, dv_dh = muscle.geometry(h, P)
+        inv_v = 1.0 / v
         m = x[X_M + i]
         t = x[X_T + i]
-        p = muscle.pressure(m, t, v, P)
+        rt = R_AIR_J_PER_KG_K * t
+        q = m * rt * inv_v  # the braid-filling pressure, as muscle.pressure forms it
+        p = muscle.gas_pressure(q, P)
         f = muscle.force(p, h, dv_dh, hdot, x[X_Z + i], P)
         if i < 2:
             tau2 -= f * dh_dth
@@ -188,10 +197,8 @@ def rhs(x, u, mode, P, dx):
             # taken back by the buffer and the relieving regulator, not credited.
             air += m_in if m_in > 0.0 else 0.0
         else:
-            # The valve drives the braid-filling pressure q = m R T / V: toward q_ref with lag tau, or
-            # held (tau = 0, the command was applied at once); dm/dt = (V dq/dt + q dV/dt) / (R T).
-            rt = R_AIR_J_PER_KG_K * t
-            q = m * rt / v
+            # The valve drives the braid-filling pressure q toward q_ref with lag tau, or holds it
+            # (tau = 0, the command was applied at once); dm/dt = (V dq/dt + q dV/dt) / (R T).
             tau_p = P[I_TAU_P]
             dq = 0.0
             if tau_p > 0.0:
@@ -201,7 +208,7 @@ def rhs(x, u, mode, P, dx):
             h_in = 0.0
             air += dm if dm > 0.0 else 0.0
         dx[X_M + i] = dm
-        dt, dp = gas_rates(m, t, v, v_dot, dm, h_in, isothermal, P)
+        dt, dp = filled_gas_rates(m, t, rt, q, p, inv_v, v_dot, dm, h_in, isothermal, P)
         dx[X_T + i] = dt
         if friction:
             xi = muscle.friction_input_rate(hdot, dp, P)

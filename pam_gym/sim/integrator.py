@@ -55,14 +55,16 @@ def _apply_pressure_command(x, u, P):
 
 
 @kernel
-def rk4_substep(x, u0, uh, u1, mode, P, dt, k1, k2, k3, k4, xt):
+def rk4_substep(x, u0, uh, u1, mode, P, dt, k1, k2, k3, k4, xt, k1_ready=False):
     """Advance one arm's integrated state x[:N_ODE] in place by one RK4 step of dt [s] with the input
-    u0 at its start, uh at its middle and u1 at its end; k*, xt are scratch.
+    u0 at its start, uh at its middle and u1 at its end; k*, xt are scratch. With ``k1_ready``, k1
+    already holds the slope at (x, u0) (a step redone from the same start) and is not evaluated again.
 
     Returns the fraction of the step at which the first braid-friction hysteron turns (its input rate
     dxi/dt, which rhs leaves in k[N_ODE + i], changes sign between the step's start and end; located by
     linear interpolation), or 1.0 where none does."""
-    rhs(x, u0, mode, P, k1)
+    if not k1_ready:
+        rhs(x, u0, mode, P, k1)
     for j in range(N_ODE):
         xt[j] = x[j] + 0.5 * dt * k1[j]
     rhs(xt, uh, mode, P, k2)
@@ -113,7 +115,7 @@ def _substep(x, targets, mode, P, dt, pressure_mode, w, u0, uh, u1):
             h = turn * h
             if not pressure_mode:
                 stage_openings(x, X_OPEN, targets, t0, h, P, u0, uh, u1)
-            rk4_substep(x, u0, uh, u1, mode, P, h, w[0], w[1], w[2], w[3], w[4])
+            rk4_substep(x, u0, uh, u1, mode, P, h, w[0], w[1], w[2], w[3], w[4], True)
         t0 = dt if h == t1 - t0 and t1 == dt else t0 + h
 
 
@@ -173,7 +175,8 @@ def step_serial(x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, scra
         if active[i]:
             advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)
             steps[i] += 1
-        u_old[i, :] = u_new[i, :]
+        for k in range(u_new.shape[1]):
+            u_old[i, k] = u_new[i, k]
 
 
 @parallel_kernel
@@ -187,4 +190,5 @@ def step_parallel(x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, sc
         if active[i]:
             advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)
             steps[i] += 1
-        u_old[i, :] = u_new[i, :]
+        for k in range(u_new.shape[1]):
+            u_old[i, k] = u_new[i, k]

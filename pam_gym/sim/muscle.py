@@ -72,11 +72,18 @@ def geometry(h, P):
 
 
 @inline
+def gas_pressure(q, P):
+    """Absolute pressure [Pa] of gas whose braid-filling pressure is q = m R T / V [Pa]:
+    p_atm + smax(q - p_atm), atmosphere while the bladder is slack."""
+    p_atm = P[I_P_ATM]
+    return p_atm + smooth_excess(q - p_atm, P[I_W_SLACK])
+
+
+@inline
 def pressure(m, t, v, P):
     """Absolute pressure [Pa] of gas mass m [kg] at temperature t [K] in a muscle whose braid encloses
-    v [m^3]."""
-    p_atm = P[I_P_ATM]
-    return p_atm + smooth_excess(m * R_AIR_J_PER_KG_K * t / v - p_atm, P[I_W_SLACK])
+    v [m^3]. The braid-filling pressure is formed as m (R t) (1 / v), as the right-hand side forms it."""
+    return gas_pressure(m * (R_AIR_J_PER_KG_K * t) * (1.0 / v), P)
 
 
 @inline

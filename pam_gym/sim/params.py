@@ -387,15 +387,16 @@ MODEL_PRESETS = {"hardware": PamArmParams(), "paper": PAPER_MODEL}
     I_RT_PER_V_SUPPLY,
     I_REG_FLOW,
     I_REG_GAIN,
-) = range(50)
+    I_ROOT_T_WALL,
+) = range(51)
 #: Muscle i's length is h_i = P[I_H_OFFSET + i] + P[I_H_SLOPE + i] * theta_j [m] (A, B, C, D = 0..3).
-I_H_OFFSET, I_H_SLOPE = 50, 54
+I_H_OFFSET, I_H_SLOPE = 51, 55
 #: The two valves' ISO 6358 constants, a block of VALVE_BLOCK entries each at I_VALVE_IN and
 #: I_VALVE_OUT: C rho0 [kg/(s Pa)], b, 1 / (1 - b) and the laminar patch's a and c (see valve.py).
-I_VALVE_IN, I_VALVE_OUT = 58, 63
+I_VALVE_IN, I_VALVE_OUT = 59, 64
 V_C, V_B, V_INV_1MB, V_PATCH_A, V_PATCH_C = range(5)
 VALVE_BLOCK = 5
-N_PARAMS = 68
+N_PARAMS = 69
 
 
 def pack(params: PamArmParams) -> np.ndarray:
@@ -415,6 +416,7 @@ def pack(params: PamArmParams) -> np.ndarray:
     v[I_INV_SLIP_H], v[I_INV_SLIP_P] = 1.0 / m.friction_slip_m, 1.0 / m.friction_slip_pa
     v[I_P_ATM], v[I_P_SUPPLY] = p.p_atm_pa, p.supply_pa
     v[I_T_WALL] = p.temperature_k
+    v[I_ROOT_T_WALL] = math.sqrt(T_ANR_K / p.temperature_k)  # the valves' temperature correction at T_wall
     v[I_R_LAM] = p.laminar_ratio
     v[I_TAU_P] = p.pressure_lag_s
     v[I_ISOTHERMAL] = 1.0 if p.isothermal else 0.0

@@ -45,16 +45,29 @@ def flow_function(r, P, base):
 
 
 @inline
+def temperature_root(t):
+    """The ISO 6358 temperature correction sqrt(T0 / t) [-] of gas upstream of a valve at t [K]."""
+    return math.sqrt(T_ANR_K / t)
+
+
+@inline
+def mass_flow_rooted(p_from, root_from, p_to, root_to, P, base):
+    """:func:`mass_flow` with each side's temperature given as its correction root = sqrt(T0 / T)
+    (:func:`temperature_root`), which the right-hand side computes once per muscle."""
+    if p_from >= p_to:
+        p_up, root_up, p_down, sign = p_from, root_from, p_to, 1.0
+    else:
+        p_up, root_up, p_down, sign = p_to, root_to, p_from, -1.0
+    if p_up <= 0.0:
+        return 0.0
+    return sign * P[base + V_C] * root_up * p_up * flow_function(p_down / p_up, P, base)
+
+
+@inline
 def mass_flow(p_from, t_from, p_to, t_to, P, base):
     """Mass flow [kg/s] through an open valve (constants at P[base:]) from gas at p_from [Pa abs] and
     t_from [K] to gas at p_to, t_to; negative when p_to > p_from. The upstream temperature corrects it."""
-    if p_from >= p_to:
-        p_up, t_up, p_down, sign = p_from, t_from, p_to, 1.0
-    else:
-        p_up, t_up, p_down, sign = p_to, t_to, p_from, -1.0
-    if p_up <= 0.0:
-        return 0.0
-    return sign * P[base + V_C] * math.sqrt(T_ANR_K / t_up) * p_up * flow_function(p_down / p_up, P, base)
+    return mass_flow_rooted(p_from, temperature_root(t_from), p_to, temperature_root(t_to), P, base)
 
 
 @inline
