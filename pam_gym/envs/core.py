@@ -54,6 +54,7 @@ class PamArmCore:
         self._last_traj = None  # the last trajectory sampled on the grid, and its samples
         self._last_grid = None
         self.arm_params: list[PamArmParams] = [base] * n
+        self._base_holding = (None, None)  # the last pose and its holding pressures with the base parameters
         self.noise_scale = np.array([c.angle_noise_rad] * 2 + [c.rate_noise_rad_s] * 2 + [c.pressure_noise_pa] * 4)
         self._noisy = bool(self.noise_scale.any())
         # float32 halves the table (4096 arms x 200 steps x 8 normals = 26 MB).
@@ -113,6 +114,21 @@ class PamArmCore:
 
     def reset_arm(self, i: int, rng: np.random.Generator) -> None:
         """Start a new episode on arm i, drawing everything random from ``rng`` in a fixed order."""
+        self.reset_arms([i], [rng])
+
+    def reset_arms(self, arms, rngs) -> None:
+        """Start new episodes on the arms ``arms`` (a sequence of indices), arm ``arms[k]`` drawing from
+        ``rngs[k]`` exactly as :meth:`reset_arm` would; their physics is put at rest in one call."""
+        arms = np.asarray(arms, dtype=np.int64)
+        theta = np.empty((len(arms), 2))
+        pressures = np.empty((len(arms), 4))
+        for k, i in enumerate(arms.tolist()):
+            theta[k], pressures[k] = self._start_episode(i, rngs[k])
+        self.batch.reset(arms, theta, pressures)
+
+    def _start_episode(self, i: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """Draw arm i's episode (trajectory, parameters, noise) and reset its commands and counters;
+        returns the start pose [rad] (2,) and the holding pressures [Pa abs] (4,) for its physics."""
         traj = self.task.sample(rng)
         self.trajectories[i] = traj
         if traj != self._last_traj:  # deterministic tasks give equal trajectories: sample the grid once
@@ -126,11 +142,13 @@ class PamArmCore:
             self.batch.params[i] = pack(params)
             self.p_cmd_lo[i] = params.pneumatic.p_atm_pa
             self.p_cmd_hi[i] = self._command_ceiling(params)
-        else:
-            pressures = self._holding_pressures(self.batch.params[i], q0, self.p_cmd_lo[i])
+        else:  # every arm has the base parameters: the pressures depend on the pose alone
+            pose, pressures = self._base_holding
+            if pose is None or not np.array_equal(pose, q0):
+                pressures = self._holding_pressures(self.batch.params[i], q0, self.p_cmd_lo[i])
+                self._base_holding = (q0.copy(), pressures)
         if self._noisy:
             self.noise[i] = rng.standard_normal(self.noise[i].shape, dtype=np.float32)
-        self.batch.reset(i, q0, pressures)
         self.p_cmd[i] = pressures
         neutral = self._neutral_input(i)
         self.batch.u_old[i] = neutral
@@ -139,6 +157,7 @@ class PamArmCore:
         self.air_prev[i] = 0.0
         self.valve_switches[i] = 0
         self.toggles[i] = 0.0
+        return q0, pressures
 
     def _neutral_input(self, i: int) -> np.ndarray:
         """Input that changes nothing: all valves closed, or the current pressure commands."""

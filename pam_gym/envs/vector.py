@@ -95,16 +95,19 @@ class PamArmVectorEnv(VectorEnv):
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
         """Reset every sub-env; ``seed`` is an int (sub-env i gets seed + i), a list of N seeds, or None."""
-        seeds = self._seed_list(seed)
-        for i, s in enumerate(seeds):
+        for i, s in enumerate(self._seed_list(seed)):
             if s is not None:
                 self._rngs[i] = seeding.np_random(s)[0]
-            self._core.reset_arm(i, self._rngs[i])
+        self._core.reset_arms(range(self.num_envs), self._rngs)
         self._core.observe()
         self._elapsed[:] = 0
         self._autoreset[:] = False
         self._needs_reset = False
         return self._core.obs.copy(), self.current_infos()
+
+    def _reset_arms(self, arms: np.ndarray) -> None:
+        """New episodes on the sub-envs ``arms`` (indices), each from its own generator."""
+        self._core.reset_arms(arms, [self._rngs[i] for i in arms])
 
     def _seed_list(self, seed) -> list[int | None]:
         if seed is None:
@@ -124,8 +127,7 @@ class PamArmVectorEnv(VectorEnv):
         done = self._autoreset
         if done.any():
             # Autoreset (NEXT_STEP): these sub-envs start a new episode and are not stepped.
-            for i in np.flatnonzero(done):
-                core.reset_arm(i, self._rngs[i])
+            self._reset_arms(np.flatnonzero(done))
             a[done] = 0.0
             core.batch.active[:] = ~done
             core.step(a)
@@ -142,9 +144,10 @@ class PamArmVectorEnv(VectorEnv):
             return core.obs.copy(), rewards, self._false.copy(), truncated, self.current_infos()
         final_infos = self.current_infos(present=truncated)
         final_obs = np.full(self.num_envs, None, dtype=object)
-        for i in np.flatnonzero(truncated):
+        ended = np.flatnonzero(truncated)
+        for i in ended:
             final_obs[i] = core.obs[i].copy()
-            core.reset_arm(i, self._rngs[i])
+        self._reset_arms(ended)
         self._elapsed[truncated] = 0
         core.observe()  # first observations of the new episodes; the others are unchanged
         infos = self.current_infos()
