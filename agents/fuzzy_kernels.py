@@ -159,22 +159,11 @@ def valve_bits_kernel(e, e_dot, mul, e_div, edot_div, part, product, votes, colu
                     continue
                 pro = 0.0
                 con = 0.0
-                if votes[r00, m]:
-                    pro += w00
-                else:
-                    con += w00
-                if votes[r00 + 1, m]:
-                    pro += w01
-                else:
-                    con += w01
-                if votes[r10, m]:
-                    pro += w10
-                else:
-                    con += w10
-                if votes[r10 + 1, m]:
-                    pro += w11
-                else:
-                    con += w11
+                for rule, w in ((r00, w00), (r00 + 1, w01), (r10, w10), (r10 + 1, w11)):
+                    if votes[rule, m]:
+                        pro += w
+                    else:
+                        con += w
                 out[n, col] = 1 if (pro >= con and pro > 0.0) else 0
 
 

@@ -114,6 +114,24 @@ def demo_rows(results: dict[str, dict]) -> list[tuple[str, dict]]:
     return rows
 
 
+def _evaluate_model(name: str, models: dict, out: Path, **options) -> dict:
+    """One paper-line episode of the committed model ``name`` (of ``models``, :func:`model_dirs`), its
+    figures (or ``options`` such as video=True) in out/name."""
+    spec = agent_spec(name, models)
+    return evaluate(
+        spec["agent"],
+        control=spec["control"],
+        task="paper_line",
+        episodes=1,
+        seed=0,
+        agent_params=spec["params"],
+        env_kwargs=spec["env_kwargs"],
+        out=out / name,
+        label=name,
+        **options,
+    )
+
+
 def main(argv: list[str] | None = None) -> dict[str, dict]:
     p = argparse.ArgumentParser(prog="python -m baselines.demo", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="results/paper", help="folder of the runs (one sub-folder per agent)")
@@ -139,37 +157,13 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
             print(f"skipped {label}: {exc}")
     models = model_dirs()
     for name in models:
-        spec = agent_spec(name, models)
-        results[name] = evaluate(
-            spec["agent"],
-            control=spec["control"],
-            task="paper_line",
-            episodes=1,
-            seed=0,
-            agent_params=spec["params"],
-            env_kwargs=spec["env_kwargs"],
-            out=out / name,
-            plots=not args.no_plots,
-            label=name,
-        )
+        results[name] = _evaluate_model(name, models, out, plots=not args.no_plots)
     learned_valves = [n for n in models if results[n]["control"] == "valves"]
     replay = [label for label in REPLAY_CLASSICAL if label in results]
     if learned_valves and not args.no_plots:  # a video of the best learned valve policy on the line
         best = min(learned_valves, key=lambda n: float(np.mean(results[n]["joint_error_rms_deg"])))
         replay.append(best)
-        spec = agent_spec(best, models)
-        evaluate(
-            spec["agent"],
-            control="valves",
-            task="paper_line",
-            episodes=1,
-            seed=0,
-            agent_params=spec["params"],
-            env_kwargs=spec["env_kwargs"],
-            out=out / best,
-            label=best,
-            video=True,
-        )
+        _evaluate_model(best, models, out, video=True)
     if replay:  # the valve agents side by side in the browser replay
         write_replay([out / label for label in replay], out / "replay.html", title="PamArm-v0, binary valves")
     table = markdown_table(demo_rows(results))

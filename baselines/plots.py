@@ -41,6 +41,20 @@ def _save(fig, path: Path) -> str:
     return path.name
 
 
+def _time_axes():
+    """A new figure (:func:`figure`) and its axes, for a time series."""
+    fig = figure()
+    return fig, fig.add_subplot()
+
+
+def _finish(fig, ax, path: Path, legend_columns: int = 1, **labels) -> str:
+    """Label a time series' axes (``labels`` as for ``ax.set``), grid, legend; save to path."""
+    ax.set(xlabel="time [s]", **labels)
+    ax.grid(alpha=0.3)
+    ax.legend(ncol=legend_columns)
+    return _save(fig, path)
+
+
 def save_episode_figures(episode: dict, out_dir: str | Path, label: str = "") -> list[str]:
     """Write the PNGs of one episode into ``out_dir``; returns their file names.
 
@@ -57,44 +71,28 @@ def save_episode_figures(episode: dict, out_dir: str | Path, label: str = "") ->
     names = []
     for j in range(2):
         ref = f" (cf. paper fig. {figs[2 * j]})" if figs else ""
-        fig = figure()
-        ax = fig.add_subplot()
+        fig, ax = _time_axes()
         ax.plot(t, episode["desired_deg"][:, j], "k--", label="desired")
         ax.plot(t, episode["actual_deg"][:, j], "C0", label="actual")
-        ax.set(
-            xlabel="time [s]",
-            ylabel=f"theta{j + 1} [deg]",
-            title=f"Desired and actual trajectory of joint {j + 1}{ref}{tag}",
-        )
-        ax.grid(alpha=0.3)
-        ax.legend()
-        names.append(_save(fig, out / f"joint{j + 1}_trajectory.png"))
+        title = f"Desired and actual trajectory of joint {j + 1}{ref}{tag}"
+        names.append(_finish(fig, ax, out / f"joint{j + 1}_trajectory.png", ylabel=f"theta{j + 1} [deg]", title=title))
 
         ref = f" (cf. paper fig. {figs[2 * j + 1]})" if figs else ""
-        fig = figure()
-        ax = fig.add_subplot()
+        fig, ax = _time_axes()
         err = episode["error_deg"][:, j]
         ax.plot(t, err, "C3")
         ax.axhline(0.0, color="k", lw=0.5)
         peak = int(np.argmax(np.abs(err)))
         ax.plot(t[peak], err[peak], "ko", ms=4, label=f"max |e| = {abs(err[peak]):.3g} deg")
-        ax.set(
-            xlabel="time [s]",
-            ylabel=f"e{j + 1} = theta{j + 1},d - theta{j + 1} [deg]",
-            title=f"Error profile of joint {j + 1}{ref}{tag}",
-        )
-        ax.grid(alpha=0.3)
-        ax.legend()
-        names.append(_save(fig, out / f"joint{j + 1}_error.png"))
+        ylabel = f"e{j + 1} = theta{j + 1},d - theta{j + 1} [deg]"
+        title = f"Error profile of joint {j + 1}{ref}{tag}"
+        names.append(_finish(fig, ax, out / f"joint{j + 1}_error.png", ylabel=ylabel, title=title))
 
-    fig = figure()
-    ax = fig.add_subplot()
+    fig, ax = _time_axes()
     for m, name in enumerate(MUSCLES):
         ax.plot(t, episode["pressures_bar"][:, m], f"C{m}", label=f"p{name}")
-    ax.set(xlabel="time [s]", ylabel="gauge pressure [bar]", title=f"Muscle pressures{tag}")
-    ax.grid(alpha=0.3)
-    ax.legend(ncol=4)
-    names.append(_save(fig, out / "pressures.png"))
+    title = f"Muscle pressures{tag}"
+    names.append(_finish(fig, ax, out / "pressures.png", 4, ylabel="gauge pressure [bar]", title=title))
 
     actions = np.asarray(episode["actions"], dtype=np.float64)
     edges = t[: actions.shape[0] + 1]
@@ -108,14 +106,9 @@ def save_episode_figures(episode: dict, out_dir: str | Path, label: str = "") ->
         ax.grid(axis="x", alpha=0.3)
         names.append(_save(fig, out / "valves.png"))
     else:
-        fig = figure()
-        ax = fig.add_subplot()
+        fig, ax = _time_axes()
         ax.stairs(actions[:, 0], edges, label="dp1 (pD += dp1, pC -= dp1)", color="C3")
         ax.stairs(actions[:, 1], edges, label="dp2 (pA += dp2, pB -= dp2)", color="C0")
-        ax.set(
-            xlabel="time [s]", ylabel="action [dp_max_pa per step]", title=f"Pressure commands{tag}", ylim=(-1.05, 1.05)
-        )
-        ax.grid(alpha=0.3)
-        ax.legend()
-        names.append(_save(fig, out / "pressure_commands.png"))
+        labels = dict(ylabel="action [dp_max_pa per step]", title=f"Pressure commands{tag}", ylim=(-1.05, 1.05))
+        names.append(_finish(fig, ax, out / "pressure_commands.png", **labels))
     return names

@@ -214,15 +214,14 @@ class PamArmCore:
     def command(self, action: np.ndarray) -> np.ndarray:
         """Simulator input (N, N_INPUT) for a validated action batch, before the delay line.
 
-        valves: action (N, 8) in {0, 1}. pressure: action (N, 2) in [-1, 1], scaled by dp_max_pa and
-        mixed by paper eq. 8 into the pressure commands, which stay in [p_atm, min(p_atm + max working,
-        supply)] of each arm.
+        valves: action (N, 8) float64 in {0, 1}, which is the input itself (returned as it is). pressure:
+        action (N, 2) in [-1, 1], scaled by dp_max_pa and mixed by paper eq. 8 into the pressure
+        commands, which stay in [p_atm, min(p_atm + max working, supply)] of each arm.
         """
-        u = self._u
         if self.config.control == "valves":
-            u[:] = action
-        else:
-            pressure_commands(self.p_cmd, action, self.config.dp_max_pa, self.p_cmd_lo, self.p_cmd_hi, u)
+            return action
+        u = self._u
+        pressure_commands(self.p_cmd, action, self.config.dp_max_pa, self.p_cmd_lo, self.p_cmd_hi, u)
         return u
 
     def step(self, action: np.ndarray) -> None:

@@ -7,7 +7,7 @@ but where a ramp ends (docs/model.md, "Integration"). A command takes effect at 
 of arm i (0 = at once): substeps before it still use ``u_old[i]``. That is how a valve dead time shorter
 than a control period is modelled.
 
-``step_serial`` and ``step_parallel`` run the same per-arm code (:func:`advance_arm`, inlined);
+``step_serial`` and ``step_parallel`` run the same per-arm code (:func:`step_arm`, inlined);
 ``step_parallel`` spreads arms over the cores with prange. Every arm's arithmetic is identical in both,
 so their results are bit-identical.
 """
@@ -147,6 +147,17 @@ def advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch):
 
 
 @inline
+def step_arm(i, x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, scratch):
+    """Arm i's share of :func:`step_serial` (and of its parallel build): advance it if active, count the
+    step, and keep its input as u_old."""
+    if active[i]:
+        advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)
+        steps[i] += 1
+    for k in range(u_new.shape[1]):
+        u_old[i, k] = u_new[i, k]
+
+
+@inline
 def _bound_friction(x):
     """Keep each braid-friction state in [-1, 1], where Dahl's law keeps the exact solution. RK4 leaves it
     only where the hysteron's input outruns the step (|dxi/dt| dt > ~2.8: length rates beyond ~1.4 m/s
@@ -172,11 +183,7 @@ def step_serial(x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, scra
     the loop, which would serialise the threads on the allocator).
     """
     for i in range(x.shape[0]):
-        if active[i]:
-            advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)
-            steps[i] += 1
-        for k in range(u_new.shape[1]):
-            u_old[i, k] = u_new[i, k]
+        step_arm(i, x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, scratch)
 
 
 @parallel_kernel
@@ -187,8 +194,4 @@ def step_parallel(x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, sc
     so two builds of one function would overwrite each other's cached machine code.
     """
     for i in prange(x.shape[0]):
-        if active[i]:
-            advance_arm(i, x, u_old, u_new, switch, P, mode, dt, n_sub, scratch)
-            steps[i] += 1
-        for k in range(u_new.shape[1]):
-            u_old[i, k] = u_new[i, k]
+        step_arm(i, x, u_old, u_new, switch, active, steps, P, mode, dt, n_sub, scratch)
