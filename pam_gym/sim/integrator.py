@@ -100,22 +100,25 @@ def _substep(x, targets, mode, P, dt, pressure_mode, w, u0, uh, u1):
     t0 = 0.0
     backup = w[5]
     splits = 0
+    redo = False  # the piece is being redone up to the turn found in it, of length h_turn
+    h_turn = 0.0
     while t0 < dt:
         t1 = dt if pressure_mode else next_ramp_end(x, X_OPEN, targets, t0, dt, P)
-        h = t1 - t0
+        h = h_turn if redo else t1 - t0
         if not pressure_mode:
             stage_openings(x, X_OPEN, targets, t0, h, P, u0, uh, u1)
-        for j in range(N_ODE):
-            backup[j] = x[j]
-        turn = rk4_substep(x, u0, uh, u1, mode, P, h, w[0], w[1], w[2], w[3], w[4])
-        if turn < 1.0 and splits < MAX_TURN_SPLITS and turn * h > MIN_SPLIT_S:
+        if not redo:
+            for j in range(N_ODE):
+                backup[j] = x[j]
+        turn = rk4_substep(x, u0, uh, u1, mode, P, h, w[0], w[1], w[2], w[3], w[4], redo)
+        if not redo and turn < 1.0 and splits < MAX_TURN_SPLITS and turn * h > MIN_SPLIT_S:
             splits += 1
             for j in range(N_ODE):
                 x[j] = backup[j]
-            h = turn * h
-            if not pressure_mode:
-                stage_openings(x, X_OPEN, targets, t0, h, P, u0, uh, u1)
-            rk4_substep(x, u0, uh, u1, mode, P, h, w[0], w[1], w[2], w[3], w[4], True)
+            redo = True  # from the same start: the first slope, in w[0], still holds
+            h_turn = turn * h
+            continue
+        redo = False
         t0 = dt if h == t1 - t0 and t1 == dt else t0 + h
 
 
