@@ -47,10 +47,13 @@ PPO_N_ENVS = 64
 MEMORY_N = 4096
 AGENT_BATCH = 4096
 KERNEL_ROWS = ((1, False), (1, True), (64, False), (64, True), (4096, False), (4096, True))
-#: Issue 6's targets, checked below the table.
+#: Issue 6's targets, checked below the table, and the hardware model's (issue 11: single env >= 2x
+#: Acrobot-v1 and N = 4096 >= 10x SyncVectorEnv-256; issue 6 and issue 12 ask 3x of the single env).
 TARGET_VECTOR_4096 = 500_000
 TARGET_VS_SYNC = 5.0
+TARGET_4096_VS_SYNC = 10.0
 TARGET_SINGLE_VS_ACROBOT = 3.0
+TARGET_SINGLE_HARDWARE_VS_ACROBOT = 2.0
 TARGET_PPO_SPEEDUP = 1.3
 TARGET_MEMORY_MB = 50.0
 
@@ -379,7 +382,7 @@ def render(rows: list[Row], acrobot: float, sync: float) -> str:
 
 
 def target_lines(values: dict[str, float]) -> list[str]:
-    """Issue 6's targets against this run's figures."""
+    """Issue 6's, 11's and 12's targets against this run's figures."""
 
     def check(ok: bool) -> str:
         return "met" if ok else "NOT met"
@@ -396,12 +399,15 @@ def target_lines(values: dict[str, float]) -> list[str]:
     out.append(
         f"- native vector env N=256 >= {TARGET_VS_SYNC:g}x SyncVectorEnv-256: {x:.2f}x ({check(x >= TARGET_VS_SYNC)})"
     )
+    x = v["vec4096_parallel"] / v["sync"]
+    out.append(
+        f"- native vector env N=4096 >= {TARGET_4096_VS_SYNC:g}x SyncVectorEnv-256: {x:.2f}x "
+        f"({check(x >= TARGET_4096_VS_SYNC)})"
+    )
     for mode in CONTROLS:
         x = v[f"single_{mode}"] / v["acrobot"]
-        out.append(
-            f"- single env ({mode}) >= {TARGET_SINGLE_VS_ACROBOT:g}x Acrobot-v1: {x:.2f}x "
-            f"({check(x >= TARGET_SINGLE_VS_ACROBOT)})"
-        )
+        for target in (TARGET_SINGLE_HARDWARE_VS_ACROBOT, TARGET_SINGLE_VS_ACROBOT):
+            out.append(f"- single env ({mode}) >= {target:g}x Acrobot-v1: {x:.2f}x ({check(x >= target)})")
     x = v["ppo_ratio"]
     out.append(
         f"- SB3 PPO n_envs=64 native >= {TARGET_PPO_SPEEDUP:g}x DummyVecEnv: {x:.2f}x "
@@ -507,7 +513,14 @@ def main(argv: list[str] | None = None) -> None:
         f"{load_start[0]:.2f} at the start, {load_end[0]:.2f} at the end (other processes share the CPUs).",
         "",
     ]
-    text = "\n".join(header) + "\n" + table + "\n\nTargets of issue 6:\n\n" + "\n".join(target_lines(values)) + "\n"
+    text = (
+        "\n".join(header)
+        + "\n"
+        + table
+        + "\n\nTargets (issues 6, 11 and 12):\n\n"
+        + "\n".join(target_lines(values))
+        + "\n"
+    )
     if args.quick:
         text += "\n(--quick: tiny budgets, the figures are not meaningful)\n"
     print(text)
