@@ -41,56 +41,37 @@ INFO_FORMATS = ("nested", "flat")
 #: Reward terms and their default weights (see PamArmEnv's docstring for the raw terms).
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "ee_tracking": 0.0, "air": 0.05, "switching": 0.01, "contact": 1.0}
 
-#: Ranges of the multiplicative factors drawn once per episode, as "group.field": "default" is the spread
+#: Ranges of the multiplicative factors drawn once per episode, as "group.field": (the "default" preset's
+#: range, the "wide" preset's), None where a preset leaves the field alone. "default" is the spread
 #: between units of one build, "wide" a robustness study's. Sources and the resulting values are in
 #: docs/model.md, "Randomisation".
+_RANDOMIZATION_RANGES = {
+    "arm.m1_kg": ((0.9, 1.1), (0.8, 1.2)),
+    "arm.m2_kg": ((0.8, 1.2), (0.8, 1.2)),
+    "arm.pulley_radius_m[0]": ((0.995, 1.005), (0.99, 1.01)),
+    "arm.pulley_radius_m[1]": ((0.995, 1.005), (0.99, 1.01)),
+    "muscle.braid_angle_deg": ((0.96, 1.04), (0.92, 1.08)),
+    "muscle.damping_n_s_per_m": ((0.5, 1.5), (0.25, 2.0)),
+    "muscle.dead_volume_m3": ((0.5, 2.0), (0.5, 3.0)),
+    "muscle.force_scale": ((0.9, 1.1), (0.8, 1.2)),
+    "muscle.friction_ratio": ((0.5, 1.5), (0.2, 3.0)),
+    "muscle.threshold_pa": ((0.8, 1.2), (0.6, 1.4)),
+    "muscle.threshold_slope_pa": ((0.9, 1.1), (0.8, 1.2)),
+    "pneumatic.exhaust_critical_ratio": ((0.8, 1.2), (0.5, 1.5)),
+    "pneumatic.exhaust_sonic_conductance_m3_per_s_pa": ((0.8, 1.2), (0.6, 1.4)),
+    "pneumatic.heat_transfer_time_s": ((0.5, 2.0), (0.3, 5.0)),
+    "pneumatic.inlet_critical_ratio": ((0.8, 1.2), (0.5, 1.5)),
+    "pneumatic.inlet_sonic_conductance_m3_per_s_pa": ((0.8, 1.2), (0.6, 1.4)),
+    "pneumatic.regulator_flow_nl_per_s": (None, (0.5, 1.5)),
+    "pneumatic.supply_gauge_pa": ((0.9, 1.0), (0.8, 1.0)),
+    "pneumatic.supply_volume_m3": (None, (0.5, 2.0)),
+    "pneumatic.temperature_k": ((0.983, 1.034), (0.97, 1.05)),
+    "pneumatic.valve_closing_s": ((0.75, 1.25), (0.5, 2.5)),
+    "pneumatic.valve_opening_s": ((0.75, 1.25), (0.5, 2.5)),
+}
 RANDOMIZATION_PRESETS = {
-    "default": {
-        "arm.m1_kg": (0.9, 1.1),
-        "arm.m2_kg": (0.8, 1.2),
-        "arm.pulley_radius_m[0]": (0.995, 1.005),
-        "arm.pulley_radius_m[1]": (0.995, 1.005),
-        "muscle.braid_angle_deg": (0.96, 1.04),
-        "muscle.damping_n_s_per_m": (0.5, 1.5),
-        "muscle.dead_volume_m3": (0.5, 2.0),
-        "muscle.force_scale": (0.9, 1.1),
-        "muscle.friction_ratio": (0.5, 1.5),
-        "muscle.threshold_pa": (0.8, 1.2),
-        "muscle.threshold_slope_pa": (0.9, 1.1),
-        "pneumatic.exhaust_critical_ratio": (0.8, 1.2),
-        "pneumatic.exhaust_sonic_conductance_m3_per_s_pa": (0.8, 1.2),
-        "pneumatic.heat_transfer_time_s": (0.5, 2.0),
-        "pneumatic.inlet_critical_ratio": (0.8, 1.2),
-        "pneumatic.inlet_sonic_conductance_m3_per_s_pa": (0.8, 1.2),
-        "pneumatic.supply_gauge_pa": (0.9, 1.0),
-        "pneumatic.temperature_k": (0.983, 1.034),
-        "pneumatic.valve_closing_s": (0.75, 1.25),
-        "pneumatic.valve_opening_s": (0.75, 1.25),
-    },
-    "wide": {
-        "arm.m1_kg": (0.8, 1.2),
-        "arm.m2_kg": (0.8, 1.2),
-        "arm.pulley_radius_m[0]": (0.99, 1.01),
-        "arm.pulley_radius_m[1]": (0.99, 1.01),
-        "muscle.braid_angle_deg": (0.92, 1.08),
-        "muscle.damping_n_s_per_m": (0.25, 2.0),
-        "muscle.dead_volume_m3": (0.5, 3.0),
-        "muscle.force_scale": (0.8, 1.2),
-        "muscle.friction_ratio": (0.2, 3.0),
-        "muscle.threshold_pa": (0.6, 1.4),
-        "muscle.threshold_slope_pa": (0.8, 1.2),
-        "pneumatic.exhaust_critical_ratio": (0.5, 1.5),
-        "pneumatic.exhaust_sonic_conductance_m3_per_s_pa": (0.6, 1.4),
-        "pneumatic.heat_transfer_time_s": (0.3, 5.0),
-        "pneumatic.inlet_critical_ratio": (0.5, 1.5),
-        "pneumatic.inlet_sonic_conductance_m3_per_s_pa": (0.6, 1.4),
-        "pneumatic.regulator_flow_nl_per_s": (0.5, 1.5),
-        "pneumatic.supply_gauge_pa": (0.8, 1.0),
-        "pneumatic.supply_volume_m3": (0.5, 2.0),
-        "pneumatic.temperature_k": (0.97, 1.05),
-        "pneumatic.valve_closing_s": (0.5, 2.5),
-        "pneumatic.valve_opening_s": (0.5, 2.5),
-    },
+    name: {key: ranges[k] for key, ranges in _RANDOMIZATION_RANGES.items() if ranges[k] is not None}
+    for k, name in enumerate(("default", "wide"))
 }
 DEFAULT_RANDOMIZATION = RANDOMIZATION_PRESETS["default"]
 
