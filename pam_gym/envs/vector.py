@@ -98,7 +98,7 @@ class PamArmVectorEnv(VectorEnv):
         for i, s in enumerate(self._seed_list(seed)):
             if s is not None:
                 self._rngs[i] = seeding.np_random(s)[0]
-        self._core.reset_arms(range(self.num_envs), self._rngs)
+        self._reset_arms(np.arange(self.num_envs))
         self._core.observe()
         self._elapsed[:] = 0
         self._autoreset[:] = False
