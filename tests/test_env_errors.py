@@ -203,6 +203,22 @@ def test_nonfinite_action(control, dim, bad):
         env.step(action)
 
 
+@pytest.mark.parametrize("control, dim", [("valves", 8), ("pressure", 2)])
+def test_a_refused_action_moves_nothing(control, dim):
+    """The check runs inside the fused step kernel before anything moves: after a refused action the
+    episode continues exactly as if it had never been sent."""
+    clean, refused = _env(control), _env(control)
+    for env in (clean, refused):
+        env.step(np.ones(dim))
+    bad = np.ones(dim)
+    bad[0] = np.nan
+    with pytest.raises(ValueError, match="NaN or inf"):
+        refused.step(bad)
+    for _ in range(3):
+        a, b = clean.step(np.ones(dim)), refused.step(np.ones(dim))
+        assert np.array_equal(a[0], b[0]) and a[1] == b[1] and a[4]["time_s"] == b[4]["time_s"]
+
+
 @pytest.mark.parametrize(
     "control, shape",
     [

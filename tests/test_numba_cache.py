@@ -56,7 +56,7 @@ def test_the_hot_kernels_run_without_numbas_reference_counting():
     """The integrator's and the features' kernels compile with numba's runtime off (pam_gym/jit.py):
     with it on, every array handed to an inlined helper costs an atomic increment and decrement, which
     made the integrator ~1.4x slower. A kernel moved to another decorator would silently lose that."""
-    from pam_gym.envs import actions, features
+    from pam_gym.envs import actions, control_step, features
     from pam_gym.sim import gas, integrator
 
     hot = [
@@ -67,6 +67,9 @@ def test_the_hot_kernels_run_without_numbas_reference_counting():
         features.compute_features_parallel,
         features.count_toggles,
         actions.pressure_commands,
+        actions.check_actions,
+        control_step.control_step,
+        control_step.delay_line,
         gas.pressures_of,
     ]
     with_runtime = [k.__name__ for k in hot if k.targetoptions.get("_nrt", True)]

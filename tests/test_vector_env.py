@@ -370,16 +370,23 @@ def test_invalid_options_raise_value_error():
 
 # ---- serial vs parallel kernel ----------------------------------------------------------------------
 @pytest.mark.parametrize(
-    "kwargs", [dict(task="random_smooth"), dict(REALISM, task="reach")], ids=["random_smooth", "reach-realism"]
+    "kwargs",
+    [dict(task="random_smooth"), dict(REALISM, task="reach"), dict(REALISM, control="pressure", pressure_lag_s=0.01)],
+    ids=["random_smooth", "reach-realism", "pressure-realism"],
 )
 def test_serial_and_parallel_kernels_identical(kwargs):
+    """The serial batch steps in one fused call (envs/control_step.py), the parallel one through the
+    separate kernels: both give the same bits, delay line, pressure commands and autoresets included."""
     n = 70
     runs = []
     for parallel in (False, True):
         venv = PamArmVectorEnv(num_envs=n, parallel=parallel, **kwargs)
         assert venv._core.batch.parallel is parallel
         rng = np.random.default_rng(5)
-        actions = (rng.random((venv.max_episode_steps + 20, n, 8)) < 0.3).astype(np.int8)
+        if venv.config.control == "pressure":
+            actions = rng.uniform(-1.2, 1.2, (venv.max_episode_steps + 20, n, 2))
+        else:
+            actions = (rng.random((venv.max_episode_steps + 20, n, 8)) < 0.3).astype(np.int8)
         runs.append(_vector_run(venv, actions))
         runs[-1] = (*runs[-1][:4], venv._core.batch.state.copy())
     for a, b in zip(*runs):

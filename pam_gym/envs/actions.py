@@ -20,8 +20,8 @@ def action_space_for(control: str) -> spaces.Space:
 
 
 @kernel
-def _check(a, binary):
-    """0 if every entry of a (N, D) is fine, 1 on NaN/inf, 2 on a non-binary valve entry."""
+def check_actions(a, binary):
+    """0 if every entry of a (N, D) is fine, 1 on NaN/inf, 2 on a non-binary valve entry (``binary``)."""
     for v in a.flat:
         if not np.isfinite(v):
             return 1
@@ -30,12 +30,11 @@ def _check(a, binary):
     return 0
 
 
-def validate_actions(action, control: str, n: int) -> np.ndarray:
-    """Check an action batch and return it as float64 (n, act_dim); raise ValueError naming the problem.
-
-    valves: values must be exactly 0 or 1 (bool or numeric). pressure: finite; values outside [-1, 1]
-    are clipped to the Box (documented in PamArmEnv). A single env (n = 1) also takes shape (act_dim,).
-    """
+def action_batch(action, control: str, n: int, out: np.ndarray | None = None) -> np.ndarray:
+    """An action batch as a float64 C array (n, act_dim), its dtype and shape checked (ValueError
+    naming the problem); its values are checked by :func:`check_actions`. A single env (n = 1) also
+    takes shape (act_dim,). The values go to a new array, or are written into ``out`` (n, act_dim)
+    float64, which is returned (a single env reuses one buffer: the step keeps no reference to it)."""
     dim = ACTION_DIMS[control]
     a = np.asarray(action)
     if a.dtype.kind not in "biuf":
@@ -43,12 +42,28 @@ def validate_actions(action, control: str, n: int) -> np.ndarray:
     if a.shape != (n, dim) and not (n == 1 and a.shape == (dim,)):
         want = f"({dim},)" if n == 1 else f"({n}, {dim})"
         raise ValueError(f"action must have shape {want} for control={control!r}, got {a.shape}")
-    a = a.reshape(n, dim).astype(np.float64)
-    problem = _check(a, control == "valves")
+    if out is None:
+        return a.astype(np.float64, order="C").reshape(n, dim)
+    out[...] = a
+    return out
+
+
+def raise_for_problem(problem: int, action) -> None:
+    """Raise the ValueError of a nonzero :func:`check_actions` code, showing the caller's ``action``."""
     if problem == 1:
         raise ValueError(f"action contains NaN or inf: {action!r}")
     if problem == 2:
         raise ValueError(f"valve actions must be 0 or 1 (MultiBinary(8)), got {action!r}")
+
+
+def validate_actions(action, control: str, n: int) -> np.ndarray:
+    """Check an action batch and return it as float64 (n, act_dim); raise ValueError naming the problem.
+
+    valves: values must be exactly 0 or 1 (bool or numeric). pressure: finite; values outside [-1, 1]
+    are clipped to the Box (documented in PamArmEnv). A single env (n = 1) also takes shape (act_dim,).
+    """
+    a = action_batch(action, control, n)
+    raise_for_problem(check_actions(a, control == "valves"), action)
     return a
 
 

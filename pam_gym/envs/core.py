@@ -13,7 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from pam_gym.envs import observation as ob
-from pam_gym.envs.actions import pressure_commands
+from pam_gym.envs.actions import check_actions, pressure_commands
+from pam_gym.envs.control_step import control_step, delay_line
 from pam_gym.envs.config import EnvConfig
 from pam_gym.envs import features as fe
 from pam_gym.envs.features import N_NOISE, TERM_NAMES, compute_features, compute_features_parallel, count_toggles
@@ -84,6 +85,30 @@ class PamArmCore:
         # rating and the arm's (possibly randomised) supply.
         self.p_cmd_lo = np.full(n, base.pneumatic.p_atm_pa)
         self.p_cmd_hi = np.full(n, self._command_ceiling(base))
+        self._applied = np.zeros((n, N_INPUT))  # the inputs leaving the delay line
+        # The arrays the step kernels read and write, in their argument order (all updated in place).
+        b = self.batch
+        self._control_args = (c.dp_max_pa, self.p_cmd, self.p_cmd_lo, self.p_cmd_hi, self._u, self._queue)
+        physics = (b.state, b.u_old, b.switch, b.active, b.steps, b.params, b.mode, b.dt_s, b.n_sub, b._scratch)
+        rest = (  # compute_features' arguments after t
+            self.episode_steps,
+            self.lookahead,
+            self.noise,
+            self.noise_scale,
+            c.angle_resolution_rad,
+            c.pressure_resolution_pa,
+            self._p_max_gauge,
+            self.air_prev,
+            self.toggles,
+            self.weights,
+            self.obs,
+            self.terms,
+            self.reward,
+            self.diag,
+            self.contact,
+        )
+        self._feature_args = (b.state, b.params, self.q_des, self.w_des, self.t, *rest)
+        self._step_args = (self._applied, self.valve_switches, *physics, self.q_des, self.w_des, *rest)
 
     # ---- reset -------------------------------------------------------------------------------------
     @staticmethod
@@ -224,51 +249,40 @@ class PamArmCore:
         pressure_commands(self.p_cmd, action, self.config.dp_max_pa, self.p_cmd_lo, self.p_cmd_hi, u)
         return u
 
-    def step(self, action: np.ndarray) -> None:
-        """Advance every active arm (``batch.active``) one control step under a validated action batch.
+    def step(self, action: np.ndarray) -> int:
+        """Advance every active arm (``batch.active``) one control step under an action batch, float64
+        C array (N, act_dim) (:func:`pam_gym.envs.actions.action_batch`).
 
-        An inactive arm must be given the neutral action (zeros): it then keeps its state, commands and
-        counters, and its observation is recomputed as it stands.
+        Returns 0, or, leaving everything as it was, the nonzero code of
+        :func:`pam_gym.envs.actions.check_actions` for an action that is not finite or not binary
+        (:func:`pam_gym.envs.actions.raise_for_problem` names it). An inactive arm must be given the
+        neutral action (zeros): it then keeps its state, commands and counters, and its observation is
+        recomputed as it stands. A serial batch steps in one compiled call
+        (:func:`pam_gym.envs.control_step.control_step`); a parallel one calls the same kernels one by one.
         """
-        u = self.command(action)
-        if self.delay_steps:
-            applied = self._queue[:, self._head].copy()
-            self._queue[:, self._head] = u
-            self._head = (self._head + 1) % self.delay_steps
-        else:
-            applied = u
-        if self.config.control == "valves":
-            count_toggles(applied, self.batch.u_old, self.toggles, self.valve_switches)
-        self.batch.step(applied)
+        b = self.batch
+        valves = self.config.control == "valves"
+        if not b.parallel:
+            head = control_step(action, valves, *self._control_args, self._head, *self._step_args)
+            if head < 0:
+                return -head
+            self._head = head
+            return 0
+        problem = check_actions(action, valves)
+        if problem:
+            return problem
+        self._head = delay_line(self.command(action), self._queue, self._head, self._applied)
+        if valves:
+            count_toggles(self._applied, b.u_old, self.toggles, self.valve_switches)
+        b.step(self._applied)
         self.observe()
+        return 0
 
     def observe(self) -> None:
         """Compute obs, reward terms and diagnostics from the current state (air is booked since the
         previous call)."""
-        c = self.config
         kernel = compute_features_parallel if self.batch.parallel else compute_features
-        kernel(
-            self.batch.state,
-            self.batch.params,
-            self.q_des,
-            self.w_des,
-            self.t,
-            self.episode_steps,
-            self.lookahead,
-            self.noise,
-            self.noise_scale,
-            c.angle_resolution_rad,
-            c.pressure_resolution_pa,
-            self._p_max_gauge,
-            self.air_prev,
-            self.toggles,
-            self.weights,
-            self.obs,
-            self.terms,
-            self.reward,
-            self.diag,
-            self.contact,
-        )
+        kernel(*self._feature_args)
 
     def infos(self, arms) -> dict:
         """The info entries of ``arms``, in fresh arrays: for an arm index, the single env's info (floats

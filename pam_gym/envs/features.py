@@ -1,7 +1,8 @@
 """Observation, reward terms and diagnostics of a batch of arms after a step: one numba call.
 
-Kept out of Python so that a step of N arms costs two kernel calls (physics, then this), whatever N;
-large batches use the parallel build, as the physics does.
+Kept out of Python so that a step of N arms costs the same few kernel calls whatever N (one fused
+call for a serial batch, :mod:`pam_gym.envs.control_step`); large batches use the parallel build, as
+the physics does.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from pam_gym.envs import observation as ob
-from pam_gym.envs.actions import action_space_for, validate_actions
+from pam_gym.envs.actions import ACTION_DIMS, action_batch, action_space_for, raise_for_problem
 from pam_gym.envs.config import RENDER_MODES, EnvConfig
 from pam_gym.envs import features as fe
 from pam_gym.envs.core import PamArmCore
@@ -160,6 +160,7 @@ class PamArmEnv(gym.Env):
         self.metadata = {**self.metadata, "render_fps": int(round(self.config.control_hz))}
         self._core = PamArmCore(self.config, 1)
         self.action_space = action_space_for(self.config.control)
+        self._action = np.zeros((1, ACTION_DIMS[self.config.control]))  # the step's float64 action batch
         self.observation_space = observation_space_for(len(self.config.lookahead_steps))
         self._needs_reset = True
         self._trace: list[np.ndarray] = []
@@ -188,9 +189,10 @@ class PamArmEnv(gym.Env):
     def step(self, action):
         if self._needs_reset:
             raise RuntimeError("PamArmEnv.step() called before reset()")
-        a = validate_actions(action, self.config.control, 1)
         core = self._core
-        core.step(a)
+        problem = core.step(action_batch(action, self.config.control, 1, self._action))
+        if problem:
+            raise_for_problem(problem, action)
         if self.render_mode is not None:
             self._trace.append(self._ee_position())
             if self.render_mode == "human":
