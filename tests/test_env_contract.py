@@ -147,7 +147,7 @@ def test_observations_float32_and_inside_space(env_id, control):
     env = gym.make(env_id, control=control)
     space = env.observation_space
     assert isinstance(space, spaces.Box) and space.dtype == np.float32
-    assert space.shape == (19,)  # documented default: 14 + 2 * len(lookahead_steps) + 1
+    assert space.shape == (21,)  # documented default: 16 + 2 * len(lookahead_steps) + 1
     obs, _ = env.reset(seed=3)
     assert obs.dtype == np.float32 and obs in space
     for a in _actions(env, 60, seed=3):
@@ -161,9 +161,9 @@ def test_observations_float32_and_inside_space(env_id, control):
 
 def test_observation_size_follows_lookahead_steps():
     env = gym.make("PamArm-v0", lookahead_steps=(1, 2, 3, 4))
-    assert env.observation_space.shape == (14 + 8 + 1,)
+    assert env.observation_space.shape == (16 + 8 + 1,)
     obs, _ = env.reset(seed=0)
-    assert obs.shape == (23,) and obs in env.observation_space
+    assert obs.shape == (25,) and obs in env.observation_space
     env.close()
 
 

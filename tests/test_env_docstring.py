@@ -86,7 +86,8 @@ def test_observation_table_matches_the_layout():
     rows = dict(re.findall(r"^\|\s*([\d\-.]+|last)\s*\|\s*(.+?)\s*\|", body, flags=re.MULTILINE))
     assert rows["0-1"].startswith("joint angles") and rows["10-13"].startswith("pressures")
     assert ob.PRESSURES == slice(10, 14) and ob.ANGLES == slice(0, 2)
-    assert ob.LOOKAHEAD_START == 14 and "14-.." in rows
+    assert rows["14-15"].startswith("fine tracking errors") and ob.FINE_ERRORS == slice(14, 16)
+    assert ob.LOOKAHEAD_START == 16 and "16-.." in rows
 
 
 def test_action_space_section_names_both_modes():

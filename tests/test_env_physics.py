@@ -18,7 +18,7 @@ CLOSED = np.zeros(8, dtype=np.int8)
 ALL_INLETS = np.array([1, 0, 1, 0, 1, 0, 1, 0], dtype=np.int8)
 ALL_OUTLETS = np.array([0, 1, 0, 1, 0, 1, 0, 1], dtype=np.int8)
 INFLATE_A_EXHAUST_B = np.array([1, 0, 0, 1, 0, 0, 0, 0], dtype=np.int8)  # drives theta2 to its upper stop
-TERMS = ("tracking", "ee_tracking", "air", "switching", "contact")
+TERMS = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact")
 L1, L2 = 0.52, 0.352  # paper section 5 [m]
 
 
@@ -181,6 +181,7 @@ def test_paper_line_desired_trajectory_in_info_and_obs():
         # the error entries decode to theta_d - theta of the (noise-free) angles
         e, _ = ob.tracking_error(obs[None])
         np.testing.assert_allclose(e[0], info["joint_error"], atol=1e-6)
+        np.testing.assert_allclose(obs[ob.FINE_ERRORS], ob.fine_error(info["joint_error"]), rtol=1e-6, atol=1e-6)
         np.testing.assert_allclose(_decode_angles(obs[ob.ANGLES]), info["angles"], atol=1e-6)
 
 
@@ -198,7 +199,7 @@ def _random_valve_actions(n, seed=0, p_toggle=0.3):
     "weights",
     [
         None,
-        {"tracking": 0.5, "ee_tracking": 2.0, "air": 1.0, "switching": 0.3, "contact": 4.0},
+        {"tracking": 0.5, "ee_tracking": 2.0, "air": 1.0, "net_air": 0.2, "switching": 0.3, "contact": 4.0},
         {"tracking": 0.0, "air": 0.0},
     ],
 )
@@ -220,24 +221,50 @@ def test_reward_is_the_weighted_sum_of_the_terms(control, weights):
         for k in TERMS:
             assert terms[k] <= 0.0, k  # every term is a cost
             nonzero[k] |= terms[k] != 0.0
-    expected_nonzero = {"tracking", "ee_tracking", "air"} | ({"switching"} if control == "valves" else set())
+    expected_nonzero = {"tracking", "ee_tracking", "air", "net_air"} | ({"switching"} if control == "valves" else set())
     assert {k for k, v in nonzero.items() if v} >= expected_nonzero
+
+
+def _kernel_cost(e, scales):
+    """The documented bounded cost: mean over the scales of 1 - exp(-(e / s)^2)."""
+    return float(np.mean([1.0 - np.exp(-((e / s) ** 2)) for s in scales]))
 
 
 def test_reward_terms_match_their_documented_definitions():
     env = _long_env()
     _, info = env.reset(seed=0)
-    air_prev, switches_prev = info["air_used"], info["valve_switches"]
+    air_prev, stored_prev, switches_prev = info["air_used"], info["air_stored"], info["valve_switches"]
+    vented = 0.0
+    deg = np.radians([0.1, 1.0, 10.0])
     for a in _random_valve_actions(150, seed=4):
         *_, info = env.step(a)
         r = info["rewards"]
-        assert r["tracking"] == pytest.approx(-np.sum(info["joint_error"] ** 2) / 0.02**2, rel=1e-9)
-        assert r["ee_tracking"] == pytest.approx(-((info["ee_error"] / 0.01) ** 2), rel=1e-9)
-        assert r["air"] == pytest.approx(-(info["air_used"] - air_prev) / 0.01, rel=1e-6, abs=1e-12)
+        e = info["joint_error"]
+        assert r["tracking"] == pytest.approx(-(_kernel_cost(e[0], deg) + _kernel_cost(e[1], deg)) / 2, rel=1e-9)
+        assert r["ee_tracking"] == pytest.approx(-_kernel_cost(info["ee_error"], (0.001, 0.01, 0.1)), rel=1e-9)
+        drawn = info["air_used"] - air_prev
+        assert r["air"] == pytest.approx(-drawn / 0.01, rel=1e-6, abs=1e-12)
+        net = drawn - (info["air_stored"] - stored_prev)
+        assert r["net_air"] == pytest.approx(-net / 0.01, rel=1e-6, abs=1e-9)
+        vented -= r["net_air"] * 0.01
         assert r["switching"] == -(info["valve_switches"] - switches_prev) / 8.0
         assert r["contact"] == -float(np.sum(info["contact"]))
         np.testing.assert_allclose(info["joint_error"], info["desired_angles"] - info["angles"], atol=1e-12)
-        air_prev, switches_prev = info["air_used"], info["valve_switches"]
+        air_prev, stored_prev, switches_prev = info["air_used"], info["air_stored"], info["valve_switches"]
+    # summed over the episode, net_air is the episode's net air: air drawn minus the change of air stored
+    _, start = env.reset(seed=0)
+    assert vented == pytest.approx(info["air_used"] - (info["air_stored"] - start["air_stored"]), rel=1e-9)
+    assert vented > 0.01  # random valves do vent
+
+
+@pytest.mark.parametrize("error_deg", [0.0, 0.01, 0.1, 1.0, 10.0, 45.0, -0.02, -3.0])
+def test_tracking_term_is_bounded_and_keeps_its_slope(error_deg):
+    """The bounded kernel lies in [-1, 0], and grows with the error at every documented scale."""
+    deg = np.radians([0.1, 1.0, 10.0])
+    e = np.radians(error_deg)
+    cost = _kernel_cost(e, deg)
+    assert 0.0 <= cost < 1.0
+    assert _kernel_cost(e * 1.1, deg) > cost or e == 0.0
 
 
 def _check_info(info):

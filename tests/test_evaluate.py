@@ -14,6 +14,7 @@ import pytest
 
 import agents
 import pam_gym  # noqa: F401
+from pam_gym.envs import observation as ob
 from baselines import evaluate as ev
 from baselines.demo import PAPER_ROWS, demo_rows, markdown_table
 
@@ -153,7 +154,6 @@ def test_tuner_is_no_worse_than_the_defaults(tmp_path):
 
     saved = yaml.safe_load(out.read_text())
     assert saved["params"] == doc["params"] and saved["command"].startswith("python -m baselines.tune_fuzzy")
-    agent = agents.make(
-        "fuzzy-valve", (gym.spaces.Box(-10, 10, (19,), np.float32), gym.spaces.MultiBinary(8)), **saved["params"]
-    )
+    spaces = (gym.spaces.Box(-10, 10, (ob.obs_size(2),), np.float32), gym.spaces.MultiBinary(8))
+    agent = agents.make("fuzzy-valve", spaces, **saved["params"])
     np.testing.assert_allclose(np.broadcast_to(agent.params["e_range"], (2,)), saved["params"]["e_range"])

@@ -4,7 +4,8 @@
 PamArm-v0 (commit 4e85523), valve and pressure mode, reset with seed 3 and stepped 100 times with the
 action space's samples (action seed 0), made by the same loop as below. The valve run is reproduced
 bit for bit; the pressure run to float32 rounding (the gas pressure is now m R T / V with T a state,
-0.2.0 multiplied by a precomputed R T).
+0.2.0 multiplied by a precomputed R T). 0.4.0 added the fine tracking errors at indices 14-15; they
+are left out of the comparison (the other entries are 0.2.0's layout).
 """
 
 from pathlib import Path
@@ -14,6 +15,7 @@ import numpy as np
 import pytest
 
 import pam_gym  # noqa: F401
+from pam_gym.envs import observation as ob
 
 V020 = Path(__file__).parent / "goldens" / "v0_2_0_paper_line_obs.npy"
 
@@ -27,7 +29,8 @@ def _observations(control: str, **kwargs) -> np.ndarray:
         obs, *_ = env.step(env.action_space.sample())
         out.append(obs)
     env.close()
-    return np.array(out)
+    fine = np.arange(ob.FINE_ERRORS.start, ob.FINE_ERRORS.stop)
+    return np.delete(np.array(out), fine, axis=1)  # 0.2.0's layout
 
 
 @pytest.mark.parametrize("k, control, atol", [(0, "valves", 0.0), (1, "pressure", 1e-6)])

@@ -107,7 +107,7 @@ def test_make_vec_passes_kwargs():
     assert type(venv) is PamArmVectorEnv
     assert venv.config.control == "pressure"
     assert venv.single_action_space == gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-    assert venv.single_observation_space.shape == (14 + 2 + 1,)
+    assert venv.single_observation_space.shape == (16 + 2 + 1,)
     venv.close()
 
 

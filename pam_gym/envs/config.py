@@ -39,7 +39,14 @@ RENDER_MODES = ("rgb_array", "human") if _matplotlib_available() else ("rgb_arra
 INFO_FORMATS = ("nested", "flat")
 
 #: Reward terms and their default weights (see PamArmEnv's docstring for the raw terms).
-DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "ee_tracking": 0.0, "air": 0.05, "switching": 0.01, "contact": 1.0}
+DEFAULT_REWARD_WEIGHTS = {
+    "tracking": 1.0,
+    "ee_tracking": 0.0,
+    "air": 0.0,
+    "net_air": 0.05,
+    "switching": 0.01,
+    "contact": 1.0,
+}
 
 #: Ranges of the multiplicative factors drawn once per episode, as "group.field": (the "default" preset's
 #: range, the "wide" preset's), None where a preset leaves the field alone. "default" is the spread

@@ -68,7 +68,8 @@ class PamArmCore:
         self._queue = np.zeros((n, self.delay_steps, N_INPUT))
         self._head = 0
         self.p_cmd = np.zeros((n, 4))
-        self.air_prev = np.zeros(n)
+        self.air_prev = np.zeros(n)  # air drawn [kg] and gas stored [kg] at the last features call
+        self.stored_prev = np.zeros(n)
         self.valve_switches = np.zeros(n, dtype=np.int64)
         self.toggles = np.zeros(n)
         self._u = np.zeros((n, N_INPUT))
@@ -99,6 +100,7 @@ class PamArmCore:
             c.pressure_resolution_pa,
             self._p_max_gauge,
             self.air_prev,
+            self.stored_prev,
             self.toggles,
             self.weights,
             self.obs,
@@ -202,6 +204,7 @@ class PamArmCore:
         "p_cmd_lo",
         "p_cmd_hi",
         "air_prev",
+        "stored_prev",
         "valve_switches",
         "toggles",
         "obs",

@@ -18,10 +18,12 @@ from pam_gym.jit import inline, kernel, parallel_kernel
 from pam_gym.sim.params import I_L1, I_L2, I_P_ATM, I_TH_MAX1, I_TH_MAX2, I_TH_MIN1, I_TH_MIN2, RHO_ANR_KG_PER_M3
 
 #: Reward term order in the ``terms`` array (names as in the env's info["rewards"]).
-TERM_NAMES = ("tracking", "ee_tracking", "air", "switching", "contact")
-TRACKING_SCALE_RAD = 0.02  # a joint error of 0.02 rad (~1.1 deg) costs 1 per step
-EE_SCALE_M = 0.01  # an end-effector error of 1 cm costs 1 per step
-AIR_SCALE_NL = 0.01  # 0.01 normal litres drawn in one step costs 1
+TERM_NAMES = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact")
+#: Scales of the bounded tracking kernels: each error e costs mean over the scales of 1 - exp(-(e/s)^2),
+#: so that the term stays in [-1, 0] and still has a slope from 0.01 deg to tens of degrees.
+TRACKING_SCALES_RAD = (math.radians(0.1), math.radians(1.0), math.radians(10.0))
+EE_SCALES_M = (0.001, 0.01, 0.1)
+AIR_SCALE_NL = 0.01  # 0.01 normal litres drawn (or vented) in one step costs 1
 KG_PER_NL = RHO_ANR_KG_PER_M3 * 1e-3  # mass of one normal litre (ANR, ISO 8778) [kg]
 N_NOISE = 8  # standard normals per arm and step: angles (2), rates (2), pressures (4)
 #: Layout of the per-arm diagnostics row written by compute_features (the entries of info): first
@@ -53,6 +55,15 @@ def _quantise(x, res):
 
 
 @inline
+def _bounded_cost(e, scales):
+    """Mean over ``scales`` of 1 - exp(-(e / s)^2): 0 at e = 0, 1 far beyond the largest scale."""
+    c = 0.0
+    for s in scales:
+        c += 1.0 - math.exp(-(e / s) * (e / s))
+    return c / len(scales)
+
+
+@inline
 def _arm_features(i, args):
     """compute_features for arm i (inlined into the serial and the parallel loop); args as there."""
     (
@@ -69,6 +80,7 @@ def _arm_features(i, args):
         pressure_res,
         p_max_gauge,
         air_prev,
+        stored_prev,
         toggles,
         weights,
         obs,
@@ -99,7 +111,6 @@ def _arm_features(i, args):
     d[D_ANGLES] = q1
     d[D_ANGLES + 1] = q2
     d[D_AIR_NL] = x[X_AIR] / KG_PER_NL
-    d[D_AIR_STORED_NL] = (x[X_M] + x[X_M + 1] + x[X_M + 2] + x[X_M + 3]) / KG_PER_NL
     l1, l2 = P[I_L1], P[I_L2]
     dx = l1 * (math.cos(qd1) - math.cos(q1)) + l2 * (math.cos(qd1 + qd2) - math.cos(q1 + q2))
     dy = l1 * (math.sin(qd1) - math.sin(q1)) + l2 * (math.sin(qd1 + qd2) - math.sin(q1 + q2))
@@ -109,12 +120,20 @@ def _arm_features(i, args):
     c2 = q2 < P[I_TH_MIN2] or q2 > P[I_TH_MAX2]
     contact[i, 0] = c1
     contact[i, 1] = c2
-    terms[i, 0] = -(e1 * e1 + e2 * e2) / (TRACKING_SCALE_RAD * TRACKING_SCALE_RAD)
-    terms[i, 1] = -(ee * ee) / (EE_SCALE_M * EE_SCALE_M)
-    terms[i, 2] = -(x[X_AIR] - air_prev[i]) / KG_PER_NL / AIR_SCALE_NL
+    terms[i, 0] = -0.5 * (_bounded_cost(e1, TRACKING_SCALES_RAD) + _bounded_cost(e2, TRACKING_SCALES_RAD))
+    terms[i, 1] = -_bounded_cost(ee, EE_SCALES_M)
+    stored = x[X_M] + x[X_M + 1] + x[X_M + 2] + x[X_M + 3]
+    if t[i] == 0:  # the episode's start: nothing drawn or vented yet
+        stored_prev[i] = stored
+    drawn = x[X_AIR] - air_prev[i]
+    terms[i, 2] = -drawn / KG_PER_NL / AIR_SCALE_NL
+    # The air vented: >= 0 by mass balance; the max drops the round-off of the stored masses' difference.
+    terms[i, 3] = -max(drawn - (stored - stored_prev[i]), 0.0) / KG_PER_NL / AIR_SCALE_NL
     air_prev[i] = x[X_AIR]
-    terms[i, 3] = -toggles[i] / 8.0
-    terms[i, 4] = -((1.0 if c1 else 0.0) + (1.0 if c2 else 0.0))
+    stored_prev[i] = stored
+    terms[i, 4] = -toggles[i] / 8.0
+    terms[i, 5] = -((1.0 if c1 else 0.0) + (1.0 if c2 else 0.0))
+    d[D_AIR_STORED_NL] = stored / KG_PER_NL
     r = 0.0
     for term in range(terms.shape[1]):  # not k: k indexes the desired path below
         r += weights[term] * terms[i, term]
@@ -128,6 +147,7 @@ def _arm_features(i, args):
         o[ob.I_DESIRED_ANGLES + j] = (q_des[i, k, j] - ob.THETA_MID_RAD[j]) / ob.THETA_HALF_RANGE_RAD[j]
         o[ob.I_DESIRED_RATES + j] = w_des[i, k, j] / ob.OMEGA_SCALE_RAD_S
         o[ob.I_ERRORS + j] = (q_des[i, k, j] - th) / ob.ERROR_SCALE_RAD
+        o[ob.I_FINE_ERRORS + j] = 0.5 * math.asinh((q_des[i, k, j] - th) / ob.FINE_ERROR_RAD)
     for m in range(4):
         p = _quantise(d[D_PRESSURES + m] + noise_scale[4 + m] * row[4 + m], pressure_res)
         o[ob.I_PRESSURES + m] = (p - P[I_P_ATM]) / p_max_gauge
@@ -145,15 +165,18 @@ def compute_features(*args):
     """Fill obs, terms, reward, diag and contact for every arm i.
 
     Arguments, in order: state, params, q_des, w_des, t, episode_steps, lookahead, noise, noise_scale,
-    angle_res, pressure_res, p_max_gauge, air_prev, toggles, weights, obs, terms, reward, diag, contact.
+    angle_res, pressure_res, p_max_gauge, air_prev, stored_prev, toggles, weights, obs, terms, reward, diag,
+    contact.
 
     state (N, N_STATE), params (N, N_PARAMS); q_des, w_des (N, H, 2) desired
     angles [rad] and rates [rad/s] on the control grid (index = step; held beyond H - 1); t (N,) step
     index after the step; lookahead (L,) steps; noise (N, Kn, N_NOISE) standard normals (row t % Kn) and
     noise_scale (N_NOISE,) their standard deviations; angle_res, pressure_res quantisation [rad, Pa]
-    (0 = off); p_max_gauge [Pa] pressure scale; air_prev (N,) air [kg] at the previous call, updated
-    to the current air; toggles (N,) valve switches this step; weights (5,) reward weights. Outputs: obs
-    (N, D) float32, terms (N, 5) raw reward terms, reward (N,) their weighted sum (summed in a fixed
+    (0 = off); p_max_gauge [Pa] pressure scale; air_prev (N,) air drawn [kg] and stored_prev (N,) gas
+    in the four muscles [kg] at the previous call, updated to the current values (at t = 0, the
+    episode's start, stored_prev is taken as it stands); toggles (N,) valve switches this step; weights
+    (6,) reward weights in the order of TERM_NAMES. Outputs: obs (N, D) float32, terms (N, 6) raw reward
+    terms, reward (N,) their weighted sum (summed in a fixed
     order, so a batch gives the same bits as single arms), diag (N, N_DIAG) the info quantities in the
     layout of the DIAG_* slices (true joint errors theta_d - theta [rad], pressures [Pa abs], desired and
     actual angles [rad], end-effector error [m], air drawn [NL], air stored in the four muscles [NL]),

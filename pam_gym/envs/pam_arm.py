@@ -55,7 +55,7 @@ class PamArmEnv(gym.Env):
     Pressurising A raises theta2, B lowers it; pressurising C raises theta1, D lowers it.
 
     ## Observation Space
-    ``Box(-10, 10, (14 + 2 L + 1,), float32)`` with L = len(lookahead_steps) (default 2, so 19):
+    ``Box(-10, 10, (16 + 2 L + 1,), float32)`` with L = len(lookahead_steps) (default 2, so 21):
 
     | index | observation | unit / scaling |
     |-------|-------------|----------------|
@@ -65,18 +65,30 @@ class PamArmEnv(gym.Env):
     | 6-7   | desired joint rates | as the rates |
     | 8-9   | tracking errors theta_d - theta | rad / 0.05 |
     | 10-13 | pressures of A, B, C, D | gauge / 3.5 bar |
-    | 14-.. | desired angles lookahead_steps ahead | as the angles |
+    | 14-15 | fine tracking errors | asinh(error / 0.01 deg) / 2 |
+    | 16-.. | desired angles lookahead_steps ahead | as the angles |
     | last  | fraction of the task's time left | 1 -> 0 |
 
     Angles, rates and pressures carry the optional sensor noise and quantisation
-    (``pam_gym.envs.observation`` has the exact scales and ``tracking_error`` to decode errors).
+    (``pam_gym.envs.observation`` has the exact scales and ``tracking_error`` to decode errors). The
+    fine errors, a signed logarithm, read 0.44 at 0.01 deg, 1.5 at 0.1 deg, 2.6 at 1 deg and 3.8 at
+    10 deg: a policy sees the precision it is asked for, which the linear pair (0.0035 at 0.01 deg)
+    hides from it.
 
     ## Rewards
     reward = sum of weight * term, weights from ``reward_weights`` (defaults in brackets); the raw
-    terms are in ``info["rewards"]`` so that any weighting can be rebuilt:
-    - ``tracking`` [1.0]: -(e1^2 + e2^2) / (0.02 rad)^2, joint tracking error.
-    - ``ee_tracking`` [0.0]: -(end-effector error / 0.01 m)^2.
-    - ``air`` [0.05]: -(air drawn from the supply this step) / 0.01 normal litres.
+    terms are in ``info["rewards"]`` so that any weighting can be rebuilt. Each term is a cost (<= 0):
+    - ``tracking`` [1.0]: -(1/6) sum over the joints j and the scales s = 0.1, 1 and 10 deg of
+      1 - exp(-(e_j / s)^2), with e_j = theta_d - theta. Bounded in [-1, 0], so that a poor policy's
+      return stays comparable to a good one's (a quadratic cost gives untrained policies -1e4 to -2e5
+      per episode and a precise controller -1), and it keeps a slope at every scale: from 0.01 deg,
+      where the 0.1 deg kernel still grows quadratically, to tens of degrees.
+    - ``ee_tracking`` [0.0]: the same kernel over the end-effector error with scales 1, 10 and 100 mm.
+    - ``air`` [0.0]: -(air drawn from the supply this step) / 0.01 normal litres.
+    - ``net_air`` [0.05]: -(air drawn this step minus the change of the air stored in the muscles) /
+      0.01 normal litres: the air vented to the atmosphere. Summed over an episode it is the net air
+      (``air_used`` minus the change of ``air_stored``), so venting the starting charge costs as much
+      as drawing that air would.
     - ``switching`` [0.01]: -(valve state changes this step) / 8 (valves mode; 0 otherwise).
     - ``contact`` [1.0]: -(number of joints on an end stop).
 
@@ -132,6 +144,13 @@ class PamArmEnv(gym.Env):
       terms as ``info["reward_<term>"]``, for clients such as batched TorchRL that need flat keys).
 
     ## Version History
+    - v0 (pam-gym 0.4.0): a reward and an observation a policy can learn from (the physics is 0.3.1's).
+      The tracking term is bounded, a sum of exponential kernels at 0.1, 1 and 10 deg (before:
+      -(e1^2 + e2^2) / 0.02^2, unbounded), and so is ``ee_tracking``; the new term ``net_air`` (weight
+      0.05) charges the air vented, so venting the starting charge is no longer free, and ``air`` (air
+      drawn) keeps its definition with weight 0 (before 0.05). The observation gains the fine tracking
+      errors at 14-15 (21 entries by default, before 19); the look-ahead starts at 16. Goldens
+      regenerated; models trained on 0.3.x observations do not load.
     - v0 (pam-gym 0.3.1): the same model, computed faster. The right-hand side forms each muscle's
       braid-filling pressure once (m (R T) (1 / V)), evaluates the energy equation of a taut muscle in
       its closed form and the valves' temperature correction once per muscle; the kernels run without
