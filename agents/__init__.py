@@ -14,11 +14,14 @@ Registered names (``agents.names()``):
 - ``pid``, ``fuzzy-pid``: PID and fuzzy gain-scheduled PID (``agents.pid``), either control mode,
   chosen from the action space.
 - ``sb3``: a saved Stable-Baselines3 model (``agents.sb3_agent.SB3Agent``; needs ``pam-gym[sb3]``).
+- ``residual``: a classical controller (``base=``) whose actions a saved SB3 policy corrects
+  (``agents.residual.ResidualAgent``; ``baselines.train --residual BASE`` trains one).
 """
 
-from agents.base import Agent, control_of, make, names, register, spaces_of
+from agents.base import Agent, control_of, make, make_for_config, names, register, spaces_of
 from agents.fuzzy_agents import FuzzyPressureAgent, FuzzyValveAgent, make_tuned
 from agents.pid import FuzzyPIDAgent, PIDAgent
+from agents.residual import ResidualAgent
 
 
 def _sb3(observation_space, action_space, **params):
@@ -34,6 +37,7 @@ register("fuzzy-pressure-tuned", make_tuned(FuzzyPressureAgent, "fuzzy-pressure-
 register("pid", PIDAgent)
 register("fuzzy-pid", FuzzyPIDAgent)
 register("sb3", _sb3)
+register("residual", ResidualAgent)
 
 __all__ = [
     "Agent",
@@ -41,8 +45,10 @@ __all__ = [
     "FuzzyPressureAgent",
     "FuzzyValveAgent",
     "PIDAgent",
+    "ResidualAgent",
     "control_of",
     "make",
+    "make_for_config",
     "names",
     "register",
     "spaces_of",

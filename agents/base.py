@@ -108,15 +108,18 @@ def make(name: str, env_or_spaces, **params: Any) -> Agent:
 
     From an env, the agent's ``ENV_SCALES`` not given in ``params`` are read from its configuration.
     """
+    return make_for_config(name, spaces_of(env_or_spaces), config_of(env_or_spaces), **params)
+
+
+def make_for_config(name: str, spaces_pair, config, **params: Any) -> Agent:
+    """:func:`make` from (observation_space, action_space) and the env's ``EnvConfig`` (or None)."""
     if name not in _REGISTRY:
         raise ValueError(f"unknown agent {name!r}; valid: {names()}")
-    obs_space, act_space = spaces_of(env_or_spaces)
     factory = _REGISTRY[name]
-    config = config_of(env_or_spaces)
     if config is not None:
         for key, read in getattr(factory, "ENV_SCALES", {}).items():
             params.setdefault(key, read(config))
-    return factory(obs_space, act_space, **params)
+    return factory(*spaces_pair, **params)
 
 
 #: The env scales of pressure-mode agents: the pressure change at action 1 [Pa] and the control period [s].

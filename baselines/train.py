@@ -3,6 +3,7 @@
     python -m baselines.train --algo ppo --control valves            # PPO, valve mode, default budget
     python -m baselines.train --algo sac --control pressure --out runs/sac-pressure
     python -m baselines.train --algo ppo --control valves --out runs/ppo-valves --resume
+    python -m baselines.train --algo ppo --control pressure --residual pid   # corrects the PID's actions
 
 The parts: ``baselines.train_config`` (hyperparameters, algorithm arguments, envs, config.yml),
 ``baselines.train_callbacks`` (evaluation and checkpoint callbacks on SB3's BaseCallback) and
@@ -110,6 +111,14 @@ def parse_args(argv=None) -> argparse.Namespace:
         choices=VEC_KINDS,
         help="native: PamArmSB3VecEnv, one kernel call per step (default); dummy/subproc: SB3's",
     )
+    p.add_argument(
+        "--residual",
+        default=None,
+        metavar="BASE",
+        help="train a residual policy correcting the classical controller BASE (agents.residual.BASES: "
+        "pid, fuzzy-pid, fuzzy-pressure(-tuned), fuzzy-valve(-tuned)); hyperparameters from the "
+        "'<env>-<control>-residual' entry",
+    )
     p.add_argument("--out", default=None, help="output folder (default runs/<algo>-<control>)")
     p.add_argument(
         "--hp",
@@ -152,7 +161,15 @@ def main(argv=None) -> int:
             f"error: {args.algo.upper()} needs a continuous (Box) action space; --control valves is "
             f"MultiBinary(8). Use --control pressure, or --algo ppo / a2c for the valves."
         )
-    out = Path(args.out or f"runs/{args.algo}-{args.control}")
+    if args.residual is not None:
+        from agents.residual import check_base
+
+        try:
+            check_base(args.control, args.residual)
+        except ValueError as exc:
+            raise SystemExit(f"error: --residual: {exc}") from None
+    prefix = f"residual-{args.residual}-" if args.residual else ""
+    out = Path(args.out or f"runs/{prefix}{args.algo}-{args.control}")
     ckpt_dir = out / "checkpoints"
     existing = list_checkpoints(ckpt_dir)
     if args.resume and not existing:
@@ -163,7 +180,9 @@ def main(argv=None) -> int:
             f"continue that run or choose another --out"
         )
 
-    hp = apply_overrides(load_hyperparams(args.algo, args.env, args.control, args.hyperparams), args.hp)
+    residual = args.residual is not None
+    hp = load_hyperparams(args.algo, args.env, args.control, args.hyperparams, residual=residual)
+    hp = apply_overrides(hp, args.hp)
     check_keys(args.algo, hp)
     if args.n_envs is not None:
         hp["n_envs"] = args.n_envs
@@ -178,8 +197,8 @@ def main(argv=None) -> int:
 
     if args.resume:  # the run must be the same run
         prev = yaml.safe_load((out / "config.yml").read_text()) if (out / "config.yml").exists() else {}
-        for k in ("algo", "env", "control"):
-            if k in prev and prev[k] != getattr(args, k):
+        for k in ("algo", "env", "control", "residual"):
+            if prev and prev.get(k) != getattr(args, k):
                 raise SystemExit(f"error: --resume: {out} holds a run with {k}={prev[k]!r}, not {getattr(args, k)!r}")
         prev_n = (prev.get("eval") or {}).get("n_eval_episodes", n_eval)
         if prev_n != n_eval:
@@ -194,7 +213,8 @@ def main(argv=None) -> int:
     from stable_baselines3.common.vec_env import VecNormalize
 
     env_kwargs = env_kwargs_for(args.control, hp)
-    venv = make_train_env(args.env, n_envs, args.vec, env_kwargs)
+    residual_spec = (args.residual, float(hp.get("residual_scale", 1.0))) if residual else None
+    venv = make_train_env(args.env, n_envs, args.vec, env_kwargs, residual_spec)
     norm_kw = normalize_kwargs(hp)
     cls = algo_class(args.algo)
     start = 0
@@ -226,16 +246,22 @@ def main(argv=None) -> int:
             verbose=0,
             **algo_kwargs(args.algo, hp, n_actions),
         )
+        if residual and args.control == "valves":  # start near the base controller (agents/residual.py)
+            from agents.residual import FLIP_LOGIT
+
+            model.policy.action_net.bias.data.fill_(FLIP_LOGIT)
 
     cfg = {
         "algo": args.algo,
         "env": args.env,
         "control": args.control,
         "seed": args.seed,
+        "residual": args.residual,
+        "residual_scale": residual_spec[1] if residual else None,
         "n_envs": n_envs,
         "n_timesteps": total,
         "vec": args.vec,
-        "hyperparams_key": hp_key(args.env, args.control),
+        "hyperparams_key": hp_key(args.env, args.control) + ("-residual" if residual else ""),
         "hyperparams": hp,
         "env_kwargs": env_kwargs,
         "eval": {
@@ -263,7 +289,16 @@ def main(argv=None) -> int:
 
     from baselines.train_callbacks import AtomicCheckpointCallback, HeldOutEvalCallback
 
-    ev = HeldOutEvalCallback(out, args.env, env_kwargs, eval_freq, n_eval, start_timesteps=start, verbose=args.verbose)
+    ev = HeldOutEvalCallback(
+        out,
+        args.env,
+        env_kwargs,
+        eval_freq,
+        n_eval,
+        start_timesteps=start,
+        verbose=args.verbose,
+        residual=residual_spec,
+    )
     ck = AtomicCheckpointCallback(ckpt_dir, args.algo, ckpt_freq, args.keep_checkpoints, start_timesteps=start)
     progress = sys.stdout.isatty() and not args.no_progress
     remaining = total - model.num_timesteps

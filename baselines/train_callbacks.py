@@ -22,35 +22,25 @@ class _PredictorAgent:
     def __init__(self, predict) -> None:
         self.act = predict
 
-    def reset(self, seed=None) -> None:
+    def reset(self, seed=None, mask=None) -> None:
         pass
 
 
-def rollout_metrics(
-    predict, env_id: str, env_kwargs: dict, n_episodes: int, seed: int, venv=None
-) -> dict[str, np.ndarray]:
-    """Run ``n_episodes`` episodes (one per sub-env of a native vector env, sub-env i seeded seed + i)
-    through ``baselines.evaluate.run_episodes``, so training evaluates with the same engine and metrics
-    as ``baselines.evaluate`` and ``baselines.compare``.
+def rollout_metrics(agent, venv, seed: int) -> dict[str, np.ndarray]:
+    """Run one episode per sub-env of the native vector env ``venv`` (sub-env i seeded seed + i) with
+    ``agent`` (``act``, ``reset``) through ``baselines.evaluate.run_episodes``, so training evaluates with
+    the same engine and metrics as ``baselines.evaluate`` and ``baselines.compare``.
 
-    ``predict(obs (N, obs_dim)) -> actions``. Returns per-episode arrays: ``returns``, ``lengths``,
-    ``rms_deg`` (RMS of both joints' errors over the episode), ``max_deg``, ``ee_rms_mm``, ``air_nl``,
-    ``net_air_nl``, ``switches``.
+    Returns per-episode arrays: ``returns``, ``lengths``, ``rms_deg`` (RMS of both joints' errors over
+    the episode), ``max_deg``, ``ee_rms_mm``, ``air_nl``, ``net_air_nl``, ``switches``.
     """
     from baselines.evaluate import run_episodes, summarize
 
-    if venv is None:
-        from pam_gym.envs.vector import PamArmVectorEnv
-        import gymnasium as gym
-        import pam_gym  # noqa: F401
-
-        spec = gym.spec(env_id)
-        venv = PamArmVectorEnv(n_episodes, **{**spec.kwargs, **env_kwargs})
-    per = summarize(run_episodes(_PredictorAgent(predict), venv, seed))["per_episode"]
+    per = summarize(run_episodes(agent, venv, seed))["per_episode"]
     rms = np.asarray(per["joint_error_rms_deg"], dtype=float)  # (K, 2)
     return {
         "returns": np.asarray(per["return"], dtype=float),
-        "lengths": np.full(n_episodes, venv.max_episode_steps),
+        "lengths": np.full(venv.num_envs, venv.max_episode_steps),
         "rms_deg": np.sqrt(np.mean(rms**2, axis=1)),
         "max_deg": np.max(np.asarray(per["joint_error_max_deg"], dtype=float), axis=1),
         "ee_rms_mm": np.asarray(per["ee_error_rms_mm"], dtype=float),
@@ -107,9 +97,11 @@ class HeldOutEvalCallback(BaseCallback):
         n_eval_episodes: int,
         start_timesteps: int = 0,
         verbose: int = 0,
+        residual: tuple[str, float] | None = None,
     ) -> None:
         super().__init__(verbose)
         self.out = Path(out)
+        self.residual = residual
         self.heldout = heldout_env_id_and_kwargs(env_id, env_kwargs)
         self.paper_kwargs = dict(env_kwargs)
         self.n_eval_episodes = n_eval_episodes
@@ -143,14 +135,23 @@ class HeldOutEvalCallback(BaseCallback):
         if ho_id != PAPER_ENV:
             self._venvs["paper"] = PamArmVectorEnv(1, **{**gym.spec(PAPER_ENV).kwargs, **self.paper_kwargs})
 
+    def _agent(self, venv):
+        """The policy being trained as an agent for ``venv``: its deterministic actions, or, for a
+        residual policy, those correcting the base controller's (``agents.residual.ResidualAgent``)."""
+        policy = _PredictorAgent(model_predictor(self.model, self.model.get_vec_normalize_env()))
+        if self.residual is None:
+            return policy
+        import agents
+
+        base, scale = self.residual
+        return agents.make("residual", venv, base=base, policy=policy, scale=scale)
+
     def evaluate_now(self) -> dict:
         """Metrics of the current policy: {"heldout": ..., "paper": ... or None} (``rollout_metrics``)."""
-        predict = model_predictor(self.model, self.model.get_vec_normalize_env())
-        ho = rollout_metrics(predict, *self.heldout, self.n_eval_episodes, EVAL_SEED, self._venvs["heldout"])
-        pl = None
-        if "paper" in self._venvs:
-            pl = rollout_metrics(predict, PAPER_ENV, self.paper_kwargs, 1, EVAL_SEED, self._venvs["paper"])
-        return {"heldout": ho, "paper": pl}
+        results = {"paper": None}
+        for name, venv in self._venvs.items():
+            results[name] = rollout_metrics(self._agent(venv), venv, EVAL_SEED)
+        return results
 
     def evaluate_and_log(self) -> None:
         """Evaluate at the current ``num_timesteps``, replacing an entry logged at the same step, and

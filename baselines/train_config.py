@@ -35,6 +35,7 @@ TRAIN_KEYS = {
     "checkpoint_freq": "env steps between checkpoints",
     "noise_type": "action noise for sac/td3: normal or ornstein-uhlenbeck",
     "noise_std": "action noise standard deviation",
+    "residual_scale": "scale of a residual policy's pressure correction (--residual; default 1)",
 }
 
 ACTIVATIONS = {
@@ -63,12 +64,22 @@ def hp_key(env_id: str, control: str) -> str:
     return f"{env_id}-{control}"
 
 
-def load_hyperparams(algo: str, env_id: str, control: str, path: str | os.PathLike | None = None) -> dict:
-    """The hyperparameter entry for (env_id, control) of ``<algo>.yml`` (a deep copy)."""
+def parse_hp_key(key: str) -> tuple[str, str, bool]:
+    """(env id, control, residual) of a hyperparameter entry ``"<env id>-<control>[-residual]"``."""
+    residual = key.endswith("-residual")
+    env_id, _, control = key.removesuffix("-residual").rpartition("-")
+    return env_id, control, residual
+
+
+def load_hyperparams(
+    algo: str, env_id: str, control: str, path: str | os.PathLike | None = None, residual: bool = False
+) -> dict:
+    """The hyperparameter entry for (env_id, control) of ``<algo>.yml`` (a deep copy); a residual policy's
+    entry is ``"<env id>-<control>-residual"``."""
     path = Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
     with open(path, encoding="utf-8") as f:
         table = yaml.safe_load(f) or {}
-    key = hp_key(env_id, control)
+    key = hp_key(env_id, control) + ("-residual" if residual else "")
     if key not in table:
         raise SystemExit(f"error: {path} has no entry {key!r}; entries: {sorted(table)}")
     return copy.deepcopy(table[key])
@@ -157,8 +168,20 @@ def env_kwargs_for(control: str, hp: dict) -> dict:
     return {**(hp.get("env_kwargs") or {}), "control": control}
 
 
-def make_train_env(env_id: str, n_envs: int, vec: str, env_kwargs: dict):
-    """VecMonitor over the chosen VecEnv of ``n_envs`` envs (VecNormalize goes on top of this)."""
+def env_config_for(env_id: str, env_kwargs: dict):
+    """The ``EnvConfig`` of ``gym.make(env_id, **env_kwargs)`` (what agents read their scales from)."""
+    import gymnasium as gym
+
+    import pam_gym  # noqa: F401  (registers the ids)
+    from pam_gym.envs.config import EnvConfig
+
+    return EnvConfig.from_kwargs("env_kwargs", **{**gym.spec(env_id).kwargs, **env_kwargs})
+
+
+def make_train_env(env_id: str, n_envs: int, vec: str, env_kwargs: dict, residual: tuple[str, float] | None = None):
+    """VecMonitor over the chosen VecEnv of ``n_envs`` envs (VecNormalize goes on top of this). With
+    ``residual`` = (base controller, scale), the policy's actions correct the base's
+    (``baselines.residual_vec_env``)."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
 
     if vec == "native":
@@ -175,6 +198,15 @@ def make_train_env(env_id: str, n_envs: int, vec: str, env_kwargs: dict):
             return gym.make(env_id, **kw)
 
         base = (DummyVecEnv if vec == "dummy" else SubprocVecEnv)([make] * n_envs)
+    if residual is not None:
+        import agents
+        from baselines.residual_vec_env import ResidualVecEnv
+
+        name, scale = residual
+        controller = agents.make_for_config(
+            name, (base.observation_space, base.action_space), env_config_for(env_id, env_kwargs)
+        )
+        base = ResidualVecEnv(base, controller, scale)
     return VecMonitor(base)
 
 

@@ -31,11 +31,11 @@ def test_parses_with_safe_load(path: Path):
     table = yaml.safe_load(path.read_text())
     assert isinstance(table, dict) and table
     for key, hp in table.items():
-        env_id, _, control = key.rpartition("-")
+        env_id, control, _ = train.parse_hp_key(key)
         assert env_id in pam_gym.VARIANTS and control in CONTROLS, key
         assert isinstance(hp, dict)
     if path.stem in train.CONTINUOUS_ONLY:
-        assert all(k.endswith("-pressure") for k in table), "SAC/TD3 cannot drive the MultiBinary valves"
+        assert all(train.parse_hp_key(k)[1] == "pressure" for k in table), "SAC/TD3 cannot drive the valves"
     # The default training variant has an entry for every control mode the algorithm supports.
     modes = ("pressure",) if path.stem in train.CONTINUOUS_ONLY else CONTROLS
     assert all(train.hp_key(train.DEFAULT_ENV, c) in table for c in modes)
@@ -67,11 +67,12 @@ def test_keys_are_real_arguments(algo, key):
 def test_entry_builds_the_model(algo, key):
     """The resolved kwargs (policy_kwargs, activation, noise, ...) are accepted by the constructor."""
     hp = entry(algo, key)
-    env_id, _, control = key.rpartition("-")
+    env_id, control, residual = train.parse_hp_key(key)
     check = dict(hp)
     if "buffer_size" in check:
         check["buffer_size"] = 1000  # the values are checked, not the memory
-    venv = train.make_train_env(env_id, hp["n_envs"], "native", train.env_kwargs_for(control, hp))
+    base = ("pid", float(hp.get("residual_scale", 1.0))) if residual else None
+    venv = train.make_train_env(env_id, hp["n_envs"], "native", train.env_kwargs_for(control, hp), base)
     try:
         model = train.algo_class(algo)(
             hp.get("policy", "MlpPolicy"),

@@ -30,3 +30,16 @@ PamArm-v0-valves:
   <<: *ppo_valves
 PamArm-v0-pressure:
   <<: *ppo_pressure
+# Residual policies (baselines.train --residual BASE; agents/residual.py): the same PPO on the
+# correction of a classical controller. Pressure: the Gaussian starts narrow (std exp(-2.5) = 0.08 of a
+# pressure step), so exploration stays near the base's precision; valves: train.py starts the flip
+# logits at agents.residual.FLIP_LOGIT.
+PamArmRandom-v0-pressure-residual: &ppo_pressure_residual
+  <<: *ppo_pressure
+  policy_kwargs: {net_arch: {pi: [64, 64], vf: [64, 64]}, activation_fn: tanh, log_std_init: -2.5}
+PamArmRandom-v0-valves-residual: &ppo_valves_residual
+  <<: *ppo_valves
+PamArm-v0-pressure-residual:
+  <<: *ppo_pressure_residual
+PamArm-v0-valves-residual:
+  <<: *ppo_valves_residual
