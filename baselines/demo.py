@@ -4,8 +4,10 @@
 
 Evaluates on paper_line (deterministic, one episode each; ``baselines.evaluate``): the paper's fuzzy
 controllers fuzzy-valve (case 1) and fuzzy-pressure (case 2), their tuned versions, pid and
-fuzzy-pid in both control modes, and the trained policies committed in ``models/`` (loaded as in
-``baselines.compare``; they need the ``sb3`` extra, which ``make`` installs). Each run writes
+fuzzy-pid in both control modes, and the learned configurations committed in ``models/<config>/``, one
+seed each: ``seed0`` if the configuration has it, else its lowest-numbered seed folder (loaded as in
+``baselines.compare``, whose ``baselines.stats`` section covers all seeds; they need the ``sb3`` extra,
+which ``make`` installs). Each run writes
 ``<out>/<label>/metrics.json`` and the figures (``baselines.plots``); the table goes to stdout and
 ``<out>/table.md``.
 
@@ -22,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines.compare import agent_spec, model_dirs
+from baselines.compare import agent_spec, configurations
 from baselines.evaluate import evaluate
 from baselines.replay import write_replay
 from pam_gym.envs.actions import CONTROLS
@@ -114,18 +116,19 @@ def demo_rows(results: dict[str, dict]) -> list[tuple[str, dict]]:
     return rows
 
 
-def _evaluate_model(name: str, models: dict, out: Path, **options) -> dict:
-    """One paper-line episode of the committed model ``name`` (of ``models``, :func:`model_dirs`), its
-    figures (or ``options`` such as video=True) in out/name."""
-    spec = agent_spec(name, models)
+def _evaluate_model(name: str, configs: dict, out: Path, **options) -> dict:
+    """One paper-line episode of the committed configuration ``name`` (of ``configs``,
+    :func:`baselines.compare.configurations`) with its first seed (seed0 if present: the seed folders are
+    ordered by k), its figures (or ``options`` such as video=True) in out/name."""
+    run = agent_spec(name, configs)["runs"][0]
     return evaluate(
-        spec["agent"],
-        control=spec["control"],
+        run["agent"],
+        control=run["control"],
         task="paper_line",
         episodes=1,
         seed=0,
-        agent_params=spec["params"],
-        env_kwargs=spec["env_kwargs"],
+        agent_params=run["params"],
+        env_kwargs=run["env_kwargs"],
         out=out / name,
         label=name,
         **options,
@@ -155,15 +158,15 @@ def main(argv: list[str] | None = None) -> dict[str, dict]:
             )
         except FileNotFoundError as exc:  # a tuned YAML not created yet
             print(f"skipped {label}: {exc}")
-    models = model_dirs()
-    for name in models:
-        results[name] = _evaluate_model(name, models, out, plots=not args.no_plots)
-    learned_valves = [n for n in models if results[n]["control"] == "valves"]
+    configs = configurations()
+    for name in configs:
+        results[name] = _evaluate_model(name, configs, out, plots=not args.no_plots)
+    learned_valves = [n for n in configs if results[n]["control"] == "valves"]
     replay = [label for label in REPLAY_CLASSICAL if label in results]
     if learned_valves and not args.no_plots:  # a video of the best learned valve policy on the line
         best = min(learned_valves, key=lambda n: float(np.mean(results[n]["joint_error_rms_deg"])))
         replay.append(best)
-        _evaluate_model(best, models, out, video=True)
+        _evaluate_model(best, configs, out, video=True)
     if replay:  # the valve agents side by side in the browser replay
         write_replay([out / label for label in replay], out / "replay.html", title="PamArm-v0, binary valves")
     table = markdown_table(demo_rows(results))
