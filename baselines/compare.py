@@ -101,6 +101,7 @@ def run_spec(folder: Path) -> dict:
         params["vecnormalize"] = str(folder / "vecnormalize.pkl")
     if cfg.get("residual"):
         params["base"] = cfg["residual"]
+        params["scale"] = float(cfg.get("residual_scale") or 1.0)
     # Every agent is scored on the same envs with the env's default reward: a model trained with other
     # reward weights (e.g. a larger air penalty) is not scored with them. Other training kwargs
     # (look-ahead, control rate, ...) define the interface the model expects and are kept.
