@@ -20,8 +20,9 @@ from pam_gym.sim.params import I_L1, I_L2, I_P_ATM, I_TH_MAX1, I_TH_MAX2, I_TH_M
 #: Reward term order in the ``terms`` array (names as in the env's info["rewards"]).
 TERM_NAMES = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact")
 #: Scales of the bounded tracking kernels: each error e costs mean over the scales of 1 - exp(-(e/s)^2),
-#: so that the term stays in [-1, 0] and still has a slope from 0.01 deg to tens of degrees.
-TRACKING_SCALES_RAD = (math.radians(0.1), math.radians(1.0), math.radians(10.0))
+#: so that the term stays in [-1, 0] and still has a slope from 0.005 deg to tens of degrees (the precise
+#: classical controllers track at 0.02-0.03 deg RMS, where the 0.01 deg kernel is what still counts).
+TRACKING_SCALES_RAD = (math.radians(0.01), math.radians(0.1), math.radians(1.0), math.radians(10.0))
 EE_SCALES_M = (0.001, 0.01, 0.1)
 AIR_SCALE_NL = 0.01  # 0.01 normal litres drawn (or vented) in one step costs 1
 KG_PER_NL = RHO_ANR_KG_PER_M3 * 1e-3  # mass of one normal litre (ANR, ISO 8778) [kg]

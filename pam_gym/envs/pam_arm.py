@@ -78,11 +78,12 @@ class PamArmEnv(gym.Env):
     ## Rewards
     reward = sum of weight * term, weights from ``reward_weights`` (defaults in brackets); the raw
     terms are in ``info["rewards"]`` so that any weighting can be rebuilt. Each term is a cost (<= 0):
-    - ``tracking`` [1.0]: -(1/6) sum over the joints j and the scales s = 0.1, 1 and 10 deg of
+    - ``tracking`` [1.0]: -(1/8) sum over the joints j and the scales s = 0.01, 0.1, 1 and 10 deg of
       1 - exp(-(e_j / s)^2), with e_j = theta_d - theta. Bounded in [-1, 0], so that a poor policy's
       return stays comparable to a good one's (a quadratic cost gives untrained policies -1e4 to -2e5
-      per episode and a precise controller -1), and it keeps a slope at every scale: from 0.01 deg,
-      where the 0.1 deg kernel still grows quadratically, to tens of degrees.
+      per episode and a precise controller -1), and it keeps a slope at every scale, from the 0.02-0.03
+      deg of the precise classical controllers (where the 0.01 deg kernel still grows) to tens of
+      degrees; at those precisions it outweighs the air term.
     - ``ee_tracking`` [0.0]: the same kernel over the end-effector error with scales 1, 10 and 100 mm.
     - ``air`` [0.0]: -(air drawn from the supply this step) / 0.01 normal litres.
     - ``net_air`` [0.05]: -(air drawn this step minus the change of the air stored in the muscles) /
@@ -145,7 +146,7 @@ class PamArmEnv(gym.Env):
 
     ## Version History
     - v0 (pam-gym 0.4.0): a reward and an observation a policy can learn from (the physics is 0.3.1's).
-      The tracking term is bounded, a sum of exponential kernels at 0.1, 1 and 10 deg (before:
+      The tracking term is bounded, a sum of exponential kernels at 0.01, 0.1, 1 and 10 deg (before:
       -(e1^2 + e2^2) / 0.02^2, unbounded), and so is ``ee_tracking``; the new term ``net_air`` (weight
       0.05) charges the air vented, so venting the starting charge is no longer free, and ``air`` (air
       drawn) keeps its definition with weight 0 (before 0.05). The observation gains the fine tracking

@@ -1,0 +1,54 @@
+"""baselines.train_models: trains the missing seeds of each configuration, skips finished ones, resumes
+interrupted ones, and stops at its budget."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+
+from baselines import train_models  # noqa: E402
+
+TINY = {"n_steps": 32, "batch_size": 64, "n_epochs": 1, "n_envs": 4, "eval_freq": 128, "n_eval_episodes": 2}
+
+
+def _configurations(tmp_path, seeds=(0, 1)):
+    path = tmp_path / "models.yml"
+    entry = {"algo": "ppo", "control": "pressure", "timesteps": 128, "hp": TINY}
+    path.write_text(
+        yaml.safe_dump({"tiny": entry, "tiny-residual": {**entry, "residual": "pid"}, "seeds": list(seeds)})
+    )
+    return path
+
+
+def test_trains_every_seed_once_then_skips(tmp_path):
+    conf, models = _configurations(tmp_path), tmp_path / "models"
+    assert train_models.main(["--configurations", str(conf), "--models", str(models), "--only", "tiny-residual"]) == 0
+    for seed in (0, 1):
+        out = models / "tiny-residual" / f"seed{seed}"
+        cfg = yaml.safe_load((out / "config.yml").read_text())
+        assert cfg["seed"] == seed and cfg["residual"] == "pid" and train_models.status(out) == "finished"
+    assert not (models / "tiny").exists()
+    stamp = (models / "tiny-residual" / "seed0" / "model.zip").stat().st_mtime_ns
+    assert train_models.main(["--configurations", str(conf), "--models", str(models), "--only", "tiny-residual"]) == 0
+    assert (models / "tiny-residual" / "seed0" / "model.zip").stat().st_mtime_ns == stamp  # not retrained
+
+
+def test_a_spent_budget_starts_nothing(tmp_path, capsys):
+    conf, models = _configurations(tmp_path), tmp_path / "models"
+    assert train_models.main(["--configurations", str(conf), "--models", str(models), "--budget-min", "0"]) == 0
+    assert "budget spent; next: tiny seed 0" in capsys.readouterr().out
+    assert not models.exists()
+
+
+def test_bad_configurations_are_refused(tmp_path):
+    path = tmp_path / "bad.yml"
+    path.write_text(yaml.safe_dump({"x": {"algo": "ppo"}, "seeds": [0]}))
+    with pytest.raises(SystemExit, match="needs algo and control"):
+        train_models.load_configurations(path)
+    path.write_text(yaml.safe_dump({"x": {"algo": "ppo", "control": "valves"}, "seeds": []}))
+    with pytest.raises(SystemExit, match="'seeds' must be a non-empty list"):
+        train_models.load_configurations(path)
+    with pytest.raises(SystemExit, match="unknown configuration"):
+        train_models.main(["--configurations", str(_configurations(tmp_path)), "--only", "nope"])
