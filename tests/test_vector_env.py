@@ -28,6 +28,7 @@ import pytest
 from gymnasium.vector.utils import batch_space
 
 import pam_gym
+from pam_gym.envs import features
 from pam_gym.envs.vector import PamArmVectorEnv
 
 VARIANTS = sorted(pam_gym.VARIANTS)
@@ -369,6 +370,11 @@ def test_invalid_options_raise_value_error():
 
 
 # ---- serial vs parallel kernel ----------------------------------------------------------------------
+def test_the_fused_step_finds_the_toggles_among_the_feature_arguments():
+    core = PamArmVectorEnv(num_envs=2)._core
+    assert core._feature_args[5 + features.TOGGLES_AFTER_T] is core.toggles  # state, params, q_des, w_des, t
+
+
 @pytest.mark.parametrize(
     "kwargs",
     [dict(task="random_smooth"), dict(REALISM, task="reach"), dict(REALISM, control="pressure", pressure_lag_s=0.01)],

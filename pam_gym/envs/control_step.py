@@ -12,7 +12,7 @@ their dispatch is spread over many arms.
 from __future__ import annotations
 
 from pam_gym.envs.actions import check_actions, pressure_commands
-from pam_gym.envs.features import compute_features, count_toggles
+from pam_gym.envs.features import TOGGLES_AFTER_T, compute_features, count_toggles
 from pam_gym.jit import kernel
 from pam_gym.sim.integrator import step_serial
 
@@ -58,22 +58,7 @@ def control_step(
     scratch,
     q_des,
     w_des,
-    episode_steps,
-    lookahead,
-    noise,
-    noise_scale,
-    angle_res,
-    pressure_res,
-    p_max_gauge,
-    air_prev,
-    stored_prev,
-    toggles,
-    weights,
-    obs,
-    terms,
-    reward,
-    diag,
-    contact,
+    *features,
 ):
     """Check action (N, D) float64, turn it into inputs, pass them through the delay line, count the
     valve toggles, advance the physics one control period and compute the features.
@@ -82,13 +67,15 @@ def control_step(
     moves when the action is not finite or, with ``valves``, not binary; otherwise the delay line's next
     head (>= 0). The arguments are those of the kernels it calls: :func:`pressure_commands` (dp_max to u;
     valve mode takes the action as its input), :func:`delay_line` (queue, head, applied),
-    :func:`count_toggles` (valve_switches, and toggles among the features' arguments),
-    :func:`step_serial` (state to scratch; ``steps`` is the step counter the features read as t) and
-    :func:`compute_features` (q_des to contact).
+    :func:`count_toggles` (valve_switches, and the toggles among ``features``), :func:`step_serial`
+    (state to scratch; ``steps`` is the step counter the features read as t) and
+    :func:`compute_features` (q_des, w_des, and ``features``: its arguments after t, episode_steps to
+    contact).
     """
     problem = check_actions(action, valves)
     if problem:
         return -problem
+    toggles = features[TOGGLES_AFTER_T]
     if valves:
         head = delay_line(action, queue, head, applied)
         count_toggles(applied, u_old, toggles, valve_switches)
@@ -96,27 +83,5 @@ def control_step(
         pressure_commands(p_cmd, action, dp_max, p_lo, p_hi, u)
         head = delay_line(u, queue, head, applied)
     step_serial(state, u_old, applied, switch, active, steps, params, mode, dt, n_sub, scratch)
-    compute_features(
-        state,
-        params,
-        q_des,
-        w_des,
-        steps,
-        episode_steps,
-        lookahead,
-        noise,
-        noise_scale,
-        angle_res,
-        pressure_res,
-        p_max_gauge,
-        air_prev,
-        stored_prev,
-        toggles,
-        weights,
-        obs,
-        terms,
-        reward,
-        diag,
-        contact,
-    )
+    compute_features(state, params, q_des, w_des, steps, *features)
     return head

@@ -26,6 +26,8 @@ TRACKING_SCALES_RAD = (math.radians(0.01), math.radians(0.1), math.radians(1.0),
 EE_SCALES_M = (0.001, 0.01, 0.1)
 AIR_SCALE_NL = 0.01  # 0.01 normal litres drawn (or vented) in one step costs 1
 KG_PER_NL = RHO_ANR_KG_PER_M3 * 1e-3  # mass of one normal litre (ANR, ISO 8778) [kg]
+#: Index of ``toggles`` among compute_features' arguments after t (the fused step reads it there).
+TOGGLES_AFTER_T = 9
 N_NOISE = 8  # standard normals per arm and step: angles (2), rates (2), pressures (4)
 #: Layout of the per-arm diagnostics row written by compute_features (the entries of info): first
 #: indices (the kernel writes through these) and the slices that read them.
