@@ -32,15 +32,18 @@ bench: $(STAMP)
 soak: $(STAMP)
 	$(PY) -m baselines.soak
 
-# rl_zoo3 end to end in its own venv (it brings ~30 packages): train, enjoy, record_video.
+# rl_zoo3 end to end in its own venv (it brings ~30 packages): train, enjoy, record_video, with our own
+# hyperparameter file (baselines/hyperparams/ppo.yml) and a short budget and rollout.
 # record_video has no --gym-packages, so it runs behind an `import pam_gym` (docs/clients.md).
 ZOO := .venv-zoo
 ZOO_ARGS := --algo ppo --env PamArmPressure-v0 -f runs/zoo
+ZOO_SHORT := -n 4096 --hyperparams n_envs:4 n_steps:256 batch_size:256 n_epochs:2
 zoo:
 	$(PYTHON) -m venv $(ZOO)
 	$(ZOO)/bin/python -m pip install --constraint constraints.txt rl_zoo3 requests -e .
 	rm -rf runs/zoo
-	$(ZOO)/bin/python -m rl_zoo3.train $(ZOO_ARGS) --gym-packages pam_gym -conf baselines/zoo/ppo.yml --seed 0 --eval-freq -1
+	$(ZOO)/bin/python -m rl_zoo3.train $(ZOO_ARGS) --gym-packages pam_gym -conf baselines/hyperparams/ppo.yml \
+		$(ZOO_SHORT) --seed 0 --eval-freq -1
 	$(ZOO)/bin/python -m rl_zoo3.enjoy $(ZOO_ARGS) --gym-packages pam_gym -n 150 --no-render
 	$(ZOO)/bin/python -c "import runpy, sys, pam_gym; sys.argv[0] = 'record_video'; \
 		runpy.run_module('rl_zoo3.record_video', run_name='__main__')" $(ZOO_ARGS) -n 100 -o runs/zoo/videos

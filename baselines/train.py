@@ -9,10 +9,14 @@ The parts: ``baselines.train_config`` (hyperparameters, algorithm arguments, env
 ``baselines.train_callbacks`` (evaluation and checkpoint callbacks on SB3's BaseCallback) and
 ``baselines.train_checkpoints``; this module is the command line.
 
-Hyperparameters come from ``baselines/hyperparams/<algo>.yml`` (rl-baselines3-zoo style), keyed by
-``"<env id>-<control>"``, e.g. ``PamArmRandom-v0-valves``; ``--hp key=value`` overrides a key with a
-YAML-parsed value (``--hp learning_rate=1e-3 --hp policy_kwargs.net_arch=[32,32]``). Keys are either
-constructor arguments of the algorithm or train-script keys (``TRAIN_KEYS``).
+Hyperparameters come from ``baselines/hyperparams/<algo>.yml`` (residual policies:
+``baselines/hyperparams/residual/<algo>.yml``) in rl_zoo3's schema, so ``python -m rl_zoo3.train
+--conf-file`` trains with the same file: the entry is the env id of (``--env``, ``--control``), e.g.
+``PamArmRandomPressure-v0`` for ``--env PamArmRandom-v0 --control pressure``, and its values mean what
+they mean to rl_zoo3 (``baselines.train_config``). ``--hp key=value`` overrides a key with a YAML-parsed
+value (``--hp learning_rate=1.0e-3 --hp env_kwargs.reward_weights.air=1.0``). The file's
+``baselines.train`` section holds this script's own settings (eval_freq, n_eval_episodes,
+checkpoint_freq), which the flags of the same names override.
 
 Training env: by default ``PamArmRandom-v0`` (random smooth joint trajectories from the *train* split,
 a new one every episode), so the policy learns to track trajectories in general instead of memorising
@@ -55,18 +59,20 @@ from baselines.train_config import (
     HYPERPARAMS_DIR,
     OFF_POLICY,
     PAPER_ENV,
-    TRAIN_KEYS,
     VEC_KINDS,
+    ZOO_KEYS,
     algo_class,
     algo_kwargs,
     apply_overrides,
-    check_keys,
+    callbacks,
+    display_path,
+    entry_id,
     env_kwargs_for,
     heldout_env_id_and_kwargs,
-    hp_key,
-    load_hyperparams,
     make_train_env,
     normalize_kwargs,
+    resolve,
+    vec_env_wrappers,
     versions,
     write_config,
 )
@@ -79,17 +85,18 @@ __all__ = [  # the parts re-exported, for scripts and tests that reach them thro
     "DEFAULT_ENV",
     "HYPERPARAMS_DIR",
     "OFF_POLICY",
-    "TRAIN_KEYS",
+    "ZOO_KEYS",
     "algo_class",
     "algo_kwargs",
     "apply_overrides",
+    "entry_id",
     "env_kwargs_for",
     "heldout_env_id_and_kwargs",
-    "hp_key",
     "list_checkpoints",
     "main",
     "normalize_kwargs",
     "parse_args",
+    "resolve",
 ]
 
 
@@ -116,8 +123,8 @@ def parse_args(argv=None) -> argparse.Namespace:
         default=None,
         metavar="BASE",
         help="train a residual policy correcting the classical controller BASE (agents.residual.BASES: "
-        "pid, fuzzy-pid, fuzzy-pressure(-tuned), fuzzy-valve(-tuned)); hyperparameters from the "
-        "'<env>-<control>-residual' entry",
+        "pid, fuzzy-pid, fuzzy-pressure(-tuned), fuzzy-valve(-tuned)); hyperparameters from "
+        "baselines/hyperparams/residual/<algo>.yml, BASE replacing its wrapper's base",
     )
     p.add_argument("--out", default=None, help="output folder (default runs/<algo>-<control>)")
     p.add_argument(
@@ -128,7 +135,12 @@ def parse_args(argv=None) -> argparse.Namespace:
         metavar="KEY=VALUE",
         help="hyperparameter overrides (YAML values); repeatable",
     )
-    p.add_argument("--hyperparams", default=None, help="YAML file instead of baselines/hyperparams/<algo>.yml")
+    p.add_argument(
+        "--hyperparams",
+        default=None,
+        help="YAML file instead of baselines/hyperparams/<algo>.yml (an entry with the residual wrapper trains "
+        "a residual policy on its base)",
+    )
     p.add_argument("--eval-freq", type=int, default=None, help="env steps between evaluations")
     p.add_argument("--n-eval-episodes", type=int, default=None)
     p.add_argument("--checkpoint-freq", type=int, default=None, help="env steps between checkpoints")
@@ -161,14 +173,10 @@ def main(argv=None) -> int:
             f"error: {args.algo.upper()} needs a continuous (Box) action space; --control valves is "
             f"MultiBinary(8). Use --control pressure, or --algo ppo / a2c for the valves."
         )
-    if args.residual is not None:
-        from agents.residual import check_base
-
-        try:
-            check_base(args.control, args.residual)
-        except ValueError as exc:
-            raise SystemExit(f"error: --residual: {exc}") from None
-    prefix = f"residual-{args.residual}-" if args.residual else ""
+    entry = resolve(args.algo, args.env, args.control, args.hyperparams, args.residual, args.hp)
+    hp, residual = entry.hp, entry.residual
+    base = residual[0] if residual else None
+    prefix = f"residual-{base}-" if residual else ""
     out = Path(args.out or f"runs/{prefix}{args.algo}-{args.control}")
     ckpt_dir = out / "checkpoints"
     existing = list_checkpoints(ckpt_dir)
@@ -180,10 +188,6 @@ def main(argv=None) -> int:
             f"continue that run or choose another --out"
         )
 
-    residual = args.residual is not None
-    hp = load_hyperparams(args.algo, args.env, args.control, args.hyperparams, residual=residual)
-    hp = apply_overrides(hp, args.hp)
-    check_keys(args.algo, hp)
     if args.n_envs is not None:
         hp["n_envs"] = args.n_envs
     if args.timesteps is not None:
@@ -191,15 +195,17 @@ def main(argv=None) -> int:
     n_envs = int(hp.get("n_envs", 1))
     total = int(hp.get("n_timesteps", 100_000))
     hp["n_envs"], hp["n_timesteps"] = n_envs, total
-    eval_freq = int(args.eval_freq or hp.get("eval_freq", max(total // 20, 1)))
-    ckpt_freq = int(args.checkpoint_freq or hp.get("checkpoint_freq", max(total // 10, 1)))
-    n_eval = int(args.n_eval_episodes or hp.get("n_eval_episodes", 20))
+    settings = entry.settings
+    eval_freq = int(args.eval_freq or settings.get("eval_freq", max(total // 20, 1)))
+    ckpt_freq = int(args.checkpoint_freq or settings.get("checkpoint_freq", max(total // 10, 1)))
+    n_eval = int(args.n_eval_episodes or settings.get("n_eval_episodes", 20))
 
     if args.resume:  # the run must be the same run
         prev = yaml.safe_load((out / "config.yml").read_text()) if (out / "config.yml").exists() else {}
-        for k in ("algo", "env", "control", "residual"):
-            if prev and prev.get(k) != getattr(args, k):
-                raise SystemExit(f"error: --resume: {out} holds a run with {k}={prev[k]!r}, not {getattr(args, k)!r}")
+        same = {"algo": args.algo, "env": args.env, "control": args.control, "residual": base}
+        for k, v in same.items():
+            if prev and prev.get(k) != v:
+                raise SystemExit(f"error: --resume: {out} holds a run with {k}={prev[k]!r}, not {v!r}")
         prev_n = (prev.get("eval") or {}).get("n_eval_episodes", n_eval)
         if prev_n != n_eval:
             raise SystemExit(
@@ -213,8 +219,7 @@ def main(argv=None) -> int:
     from stable_baselines3.common.vec_env import VecNormalize
 
     env_kwargs = env_kwargs_for(args.control, hp)
-    residual_spec = (args.residual, float(hp.get("residual_scale", 1.0))) if residual else None
-    venv = make_train_env(args.env, n_envs, args.vec, env_kwargs, residual_spec)
+    venv = make_train_env(args.env, n_envs, args.vec, env_kwargs, vec_env_wrappers(hp))
     norm_kw = normalize_kwargs(hp)
     cls = algo_class(args.algo)
     start = 0
@@ -238,30 +243,20 @@ def main(argv=None) -> int:
         if norm_kw is not None:
             venv = VecNormalize(venv, **norm_kw)
         n_actions = int(np.prod(venv.action_space.shape))
-        model = cls(
-            hp.get("policy", "MlpPolicy"),
-            venv,
-            seed=args.seed,
-            tensorboard_log=tb,
-            verbose=0,
-            **algo_kwargs(args.algo, hp, n_actions),
-        )
-        if residual and args.control == "valves":  # start near the base controller (agents/residual.py)
-            from agents.residual import FLIP_LOGIT
-
-            model.policy.action_net.bias.data.fill_(FLIP_LOGIT)
+        model = cls(env=venv, seed=args.seed, tensorboard_log=tb, verbose=0, **algo_kwargs(args.algo, hp, n_actions))
 
     cfg = {
         "algo": args.algo,
         "env": args.env,
         "control": args.control,
         "seed": args.seed,
-        "residual": args.residual,
-        "residual_scale": residual_spec[1] if residual else None,
+        "residual": base,
+        "residual_scale": residual[1] if residual else None,
         "n_envs": n_envs,
         "n_timesteps": total,
         "vec": args.vec,
-        "hyperparams_key": hp_key(args.env, args.control) + ("-residual" if residual else ""),
+        "hyperparams_file": display_path(entry.path),
+        "hyperparams_key": entry.key,
         "hyperparams": hp,
         "env_kwargs": env_kwargs,
         "eval": {
@@ -290,14 +285,7 @@ def main(argv=None) -> int:
     from baselines.train_callbacks import AtomicCheckpointCallback, HeldOutEvalCallback
 
     ev = HeldOutEvalCallback(
-        out,
-        args.env,
-        env_kwargs,
-        eval_freq,
-        n_eval,
-        start_timesteps=start,
-        verbose=args.verbose,
-        residual=residual_spec,
+        out, args.env, env_kwargs, eval_freq, n_eval, start_timesteps=start, verbose=args.verbose, residual=residual
     )
     ck = AtomicCheckpointCallback(ckpt_dir, args.algo, ckpt_freq, args.keep_checkpoints, start_timesteps=start)
     progress = sys.stdout.isatty() and not args.no_progress
@@ -313,7 +301,7 @@ def main(argv=None) -> int:
         if remaining > 0:
             model.learn(
                 remaining,
-                callback=[ck, ev],
+                callback=[*callbacks(hp), ck, ev],
                 reset_num_timesteps=not args.resume,
                 tb_log_name=args.algo,
                 progress_bar=progress,

@@ -89,11 +89,61 @@ def test_the_training_wrapper_steps_the_base_with_the_correction():
     np.testing.assert_array_equal(run(True), run(False))
 
 
+@pytest.mark.parametrize("vec", ["native", "dummy"])
+def test_the_wrapper_builds_its_base_by_name_from_the_env_config(vec):
+    """ResidualVecEnv(venv, "fuzzy-pid"), as a hyperparameter entry names it, builds the controller
+    agents.make builds for the env: its scales from the config of the native VecEnv or of the
+    (Monitor-wrapped, as rl_zoo3 makes it) gym.make env."""
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from baselines.residual_vec_env import ResidualVecEnv
+    from baselines.sb3_vec_env import PamArmSB3VecEnv
+
+    kwargs = {"control": "pressure", "control_hz": 50}
+    if vec == "native":
+        venv = PamArmSB3VecEnv(2, env_id="PamArmRandom-v0", **kwargs)
+    else:
+        venv = DummyVecEnv([lambda: Monitor(gym.make("PamArmRandom-v0", **kwargs))] * 2)
+    wrapped = ResidualVecEnv(venv, "fuzzy-pid", scale=0.5)
+    expected = agents.make("fuzzy-pid", gym.make("PamArmRandom-v0", **kwargs))
+    assert type(wrapped.base) is type(expected) and wrapped.base.params == expected.params
+    assert wrapped.scale == 0.5
+    with pytest.raises(ValueError, match="residual base must be one of"):
+        ResidualVecEnv(venv, "fuzzy-valve")
+    wrapped.close()
+
+
+def test_the_flip_logit_callback_starts_only_a_fresh_valve_policy():
+    """FlipLogitCallback sets the flip logits of a model that has made no update and keeps a trained
+    model's (a resumed run, or rl_zoo3's -i, which restarts num_timesteps at 0)."""
+    pytest.importorskip("stable_baselines3")
+    import stable_baselines3 as sb3
+
+    from baselines.residual_vec_env import FlipLogitCallback, ResidualVecEnv
+    from baselines.sb3_vec_env import PamArmSB3VecEnv
+
+    def started(n_updates, env_id="PamArm-v0"):
+        model = sb3.PPO("MlpPolicy", ResidualVecEnv(PamArmSB3VecEnv(1, env_id=env_id), "pid"), device="cpu")
+        model._n_updates = n_updates
+        callback = FlipLogitCallback()
+        callback.init_callback(model)
+        callback.on_training_start({}, {})
+        return model.policy.action_net.bias.detach().numpy()
+
+    np.testing.assert_array_equal(started(0), np.full(8, FLIP_LOGIT, np.float32))
+    np.testing.assert_array_equal(started(3), np.zeros(8, np.float32))  # SB3 starts the bias at 0
+    with pytest.raises(ValueError, match="valve policies"):
+        started(0, "PamArmPressure-v0")
+
+
 @pytest.mark.parametrize("control", ["valves", "pressure"])
 def test_train_residual_then_run_it_as_an_agent(tmp_path, control):
-    """A few hundred steps of ``baselines.train --residual pid``: the config names the base, the saved
-    policy runs as ``agents.make("residual")``, and (valves) a fresh policy's flips start at FLIP_LOGIT,
-    so with a zero learning rate the trained residual agent is exactly the PID."""
+    """A few hundred steps of ``baselines.train --residual pid``: the config names the base and the
+    residual file's entry, the saved policy runs as ``agents.make("residual")``, and (valves) the
+    entry's FlipLogitCallback starts the flips at FLIP_LOGIT, so with a zero learning rate the trained
+    residual agent is exactly the PID."""
     pytest.importorskip("stable_baselines3")
     out = tmp_path / "run"
     hp = ["n_steps=32", "batch_size=64", "n_epochs=1"] + (["learning_rate=0.0"] if control == "valves" else [])
@@ -102,8 +152,10 @@ def test_train_residual_then_run_it_as_an_agent(tmp_path, control):
     argv += ["--hp", *hp]
     run = subprocess.run([sys.executable, "-m", "baselines.train", *argv], cwd=ROOT, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-3000:]
+    entry = "PamArmRandom-v0" if control == "valves" else "PamArmRandomPressure-v0"
     cfg = yaml.safe_load((out / "config.yml").read_text())
-    assert cfg["residual"] == "pid" and cfg["hyperparams_key"].endswith("-residual") and cfg["status"] == "finished"
+    assert cfg["residual"] == "pid" and cfg["status"] == "finished"
+    assert (cfg["hyperparams_file"], cfg["hyperparams_key"]) == ("baselines/hyperparams/residual/ppo.yml", entry)
     venv = gym.make_vec("PamArmRandom-v0", num_envs=2, control=control, task_kwargs={"split": "test"})
     params = {"path": str(out / "model.zip"), "vecnormalize": str(out / "vecnormalize.pkl")}
     residual = run_episodes(agents.make("residual", venv, base="pid", **params), venv, seed=1)

@@ -180,6 +180,9 @@ def test_interrupt_writes_checkpoint_and_resume_finishes(tmp_path):
         (["--algo", "ppo", "--control", "valves", "--hp", "not_an_arg=1"], "unknown hyperparameter"),
         (["--algo", "ppo", "--control", "valves", "--env", "CartPole-v1"], "--env"),
         (["--algo", "ppo", "--control", "valves", "--env", "PamArmCircle-v0"], "no entry"),
+        (["--algo", "ppo", "--control", "valves", "--hp", "eval_freq=10"], "a baselines.train setting"),
+        (["--algo", "a2c", "--control", "valves", "--residual", "pid"], "no hyperparameter file"),
+        (["--algo", "ppo", "--control", "pressure", "--residual", "fuzzy-valve"], "residual base must be one of"),
     ],
 )
 def test_clear_errors(tmp_path, argv, message):
@@ -191,10 +194,10 @@ def test_clear_errors(tmp_path, argv, message):
 
 def test_overrides_and_kwargs():
     hp = train.apply_overrides(
-        {"policy_kwargs": {"net_arch": [64, 64]}, "gamma": 0.99},
+        {"policy": "MlpPolicy", "policy_kwargs": "dict(net_arch=[64, 64])", "gamma": 0.99},
         [
             "gamma=0.95",
-            "policy_kwargs.activation_fn=relu",
+            "policy_kwargs=dict(net_arch=[32, 32], activation_fn=nn.ReLU)",
             "learning_rate=lin_1.0e-3",
             "env_kwargs.reward_weights.air=0.5",
             "train_freq=[1, step]",
@@ -204,7 +207,7 @@ def test_overrides_and_kwargs():
     kw = train.algo_kwargs("ppo", hp, 8)
     import torch.nn as nn
 
-    assert kw["policy_kwargs"] == {"net_arch": [64, 64], "activation_fn": nn.ReLU}
+    assert kw["policy_kwargs"] == {"net_arch": [32, 32], "activation_fn": nn.ReLU}
     assert kw["learning_rate"](1.0) == pytest.approx(1e-3) and kw["learning_rate"](0.5) == pytest.approx(5e-4)
     assert kw["train_freq"] == (1, "step") and "env_kwargs" not in kw
     assert train.env_kwargs_for("pressure", hp) == {"reward_weights": {"air": 0.5}, "control": "pressure"}
@@ -212,6 +215,8 @@ def test_overrides_and_kwargs():
     assert train.normalize_kwargs({"normalize": False}) is None
     with pytest.raises(SystemExit):
         train.apply_overrides({}, ["no_equals_sign"])
+    with pytest.raises(SystemExit, match="override it whole"):  # policy_kwargs is rl_zoo3's expression string
+        train.apply_overrides(hp, ["policy_kwargs.net_arch=[8]"])
     args = train.parse_args(["--algo", "ppo", "--control", "valves", "--hp", "a=1", "--hp", "b=2", "c=3"])
     assert args.hp == ["a=1", "b=2", "c=3"]  # repeated --hp options accumulate
 

@@ -1,10 +1,16 @@
-# A2C for PamArm, both control modes.
-# Keys: constructor arguments of stable_baselines3.A2C, or baselines.train.TRAIN_KEYS.
-PamArmRandom-v0-valves: &a2c
+# A2C for PamArm, both control modes, in rl_zoo3's schema (see ppo.yml).
+# Keys: rl_zoo3's own (baselines.train_config.ZOO_KEYS) or constructor arguments of stable_baselines3.A2C.
+
+baselines.train:
+  eval_freq: 250000
+  checkpoint_freq: 1000000
+  n_eval_episodes: 20
+
+PamArmRandom-v0: &a2c
   n_envs: 64
   n_timesteps: 10000000
   policy: MlpPolicy
-  normalize: {norm_obs: true, norm_reward: true}
+  normalize: "dict(norm_obs=True, norm_reward=True)"
   n_steps: 16
   gamma: 0.98
   gae_lambda: 0.95
@@ -14,13 +20,10 @@ PamArmRandom-v0-valves: &a2c
   max_grad_norm: 0.5
   use_rms_prop: true
   normalize_advantage: true
-  policy_kwargs: {net_arch: {pi: [64, 64], vf: [64, 64]}, activation_fn: tanh}
-  eval_freq: 250000
-  checkpoint_freq: 1000000
-  n_eval_episodes: 20
-PamArmRandom-v0-pressure:
+  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
+PamArmRandomPressure-v0:
   <<: *a2c
-PamArm-v0-valves:
+PamArm-v0:
   <<: *a2c
-PamArm-v0-pressure:
+PamArmPressure-v0:
   <<: *a2c
