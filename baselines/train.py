@@ -275,14 +275,15 @@ def main(argv=None) -> int:
 
     old_handler = signal.signal(signal.SIGTERM, on_term)
     try:
-        if remaining > 0:
-            model.learn(
-                remaining,
-                callback=[ck, ev],
-                reset_num_timesteps=not args.resume,
-                tb_log_name=args.algo,
-                progress_bar=progress,
-            )
+        # Also with no steps left (resumed from a checkpoint at the full budget, taken just before an
+        # interruption): learn(0) sets the callbacks up for the final evaluation and save below.
+        model.learn(
+            max(remaining, 0),
+            callback=[ck, ev],
+            reset_num_timesteps=not args.resume,
+            tb_log_name=args.algo,
+            progress_bar=progress,
+        )
     except (KeyboardInterrupt, _Interrupted):
         interrupted = True
     finally:
