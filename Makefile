@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) --upgrade pip
-	$(PIP) -e ".[sb3,dev,video,clients]"
+	$(PIP) -e ".[sb3,dev,video,clients,sweep]"
 	touch $(STAMP)
 
 lint: $(STAMP)
