@@ -39,7 +39,16 @@ import yaml
 
 from baselines import atomic
 from baselines.train_checkpoints import list_checkpoints
-from baselines.train_config import ALGOS, CONTINUOUS_ONLY, DEFAULT_ENV, apply_overrides, check_keys, load_hyperparams
+from baselines.train_config import (
+    ALGOS,
+    CONTINUOUS_ONLY,
+    DEFAULT_ENV,
+    SCRIPT_KEYS,
+    apply_overrides,
+    check_keys,
+    load_hyperparams,
+    split_script_settings,
+)
 
 #: Keys of a sweep YAML file. algo, control and env take a value or a list (a search axis).
 SPEC_KEYS = {
@@ -50,7 +59,8 @@ SPEC_KEYS = {
     "seeds": "list of seeds: every configuration is trained once per seed",
     "timesteps": "env steps per trial (default: the hyperparameter file's n_timesteps)",
     "n_envs": "parallel envs per trial (default: the hyperparameter file's n_envs)",
-    "hp": "fixed hyperparameter overrides, key: value (baselines.train --hp key=value)",
+    "hp": "fixed hyperparameter overrides, key: value (baselines.train --hp key=value; eval_freq, "
+    "n_eval_episodes and checkpoint_freq go to their baselines.train flags)",
     "space": "searched hyperparameters, key: [values] or key: {loguniform|uniform: [low, high]} (optuna only)",
     "search": "grid (default: every combination) or optuna (num_samples configurations by Optuna's TPE)",
     "num_samples": "optuna: number of configurations sampled (each trained once per seed)",
@@ -235,7 +245,9 @@ def _check_runs(sweep: Sweep) -> None:
     import pam_gym
 
     searched = [k.removeprefix("hp.") for k in sweep.axes if k.startswith("hp.")]
-    overrides = [f"{k}={_yaml_value(v)}" for k, v in sweep.fixed["hp"].items()] + [f"{k}=0" for k in searched]
+    fixed, _ = split_script_settings(sweep.fixed["hp"])
+    overrides = [f"{k}={_yaml_value(v)}" for k, v in fixed.items()]
+    overrides += [f"{k}=0" for k in searched if k not in SCRIPT_KEYS]
     for algo, control, env in itertools.product(*(_values(sweep, k) for k in ("algo", "control", "env"))):
         if env not in pam_gym.VARIANTS:
             raise _error(f"unknown env {env!r}; choose from {sorted(pam_gym.VARIANTS)}")
@@ -343,8 +355,10 @@ def train_argv(run: dict, out: Path, threads: int) -> list[str]:
     if run["n_envs"] is not None:
         argv += ["--n-envs", str(run["n_envs"])]
     argv += ["--out", str(out), "--torch-threads", str(threads), "--no-progress", "--no-tensorboard"]
-    if run["hp"]:
-        argv += ["--hp", *(f"{k}={_yaml_value(v)}" for k, v in run["hp"].items())]
+    hp, flags = split_script_settings(run["hp"])
+    argv += flags
+    if hp:
+        argv += ["--hp", *(f"{k}={_yaml_value(v)}" for k, v in hp.items())]
     return argv
 
 

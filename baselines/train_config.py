@@ -57,6 +57,19 @@ SCRIPT_KEYS = {
     "n_eval_episodes": "held-out trajectories per evaluation (--n-eval-episodes)",
     "checkpoint_freq": "env steps between checkpoints (--checkpoint-freq)",
 }
+
+
+def split_script_settings(hp: dict) -> tuple[dict, list[str]]:
+    """Split overrides ``hp`` (key: value) into the hyperparameters and baselines.train's command-line
+    flags for its SCRIPT_KEYS (``eval_freq: 512`` -> ``--eval-freq 512``), for tools that hold both in
+    one mapping (baselines.sweep, baselines.train_models)."""
+    flags = []
+    for key in SCRIPT_KEYS:
+        if key in hp:
+            flags += ["--" + key.replace("_", "-"), str(int(hp[key]))]
+    return {k: v for k, v in hp.items() if k not in SCRIPT_KEYS}, flags
+
+
 #: The wrapper of a residual entry (its kwargs: base, the classical controller, and scale).
 RESIDUAL_WRAPPER = "baselines.residual_vec_env.ResidualVecEnv"
 

@@ -3,8 +3,9 @@
     python -m baselines.train_models [--budget-min M] [--only NAME ...] [--models models/]
 
 ``baselines/models.yml`` lists the configurations of ``results/compare`` (name -> ``baselines.train``
-arguments) and their seeds. Each (configuration, seed) trains into ``models/<name>/seed<k>/`` with
-``python -m baselines.train ... --seed k --out models/<name>/seed<k>``: a finished seed is skipped, an
+arguments; ``hp`` may also set baselines.train's eval_freq, n_eval_episodes and checkpoint_freq,
+passed as their flags) and their seeds. Each (configuration, seed) trains into ``models/<name>/seed<k>/``
+with ``python -m baselines.train ... --seed k --out models/<name>/seed<k>``: a finished seed is skipped, an
 interrupted one resumes from its last checkpoint (``--resume``), so the script can be run again and
 again until every seed is done. It starts no new run once ``--budget-min`` minutes have passed, and a
 run still going at the budget's end is stopped with SIGTERM, which makes baselines.train write a
@@ -23,6 +24,7 @@ from pathlib import Path
 import yaml
 
 from baselines.train_checkpoints import list_checkpoints
+from baselines.train_config import split_script_settings
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGURATIONS = Path(__file__).resolve().parent / "models.yml"
@@ -49,8 +51,10 @@ def train_argv(cfg: dict, seed: int, out: Path) -> list[str]:
     for key in ("residual", "env", "timesteps"):
         if cfg.get(key) is not None:
             argv += [f"--{key}", str(cfg[key])]
-    if cfg.get("hp"):
-        argv += ["--hp", *[f"{k}={v}" for k, v in cfg["hp"].items()]]
+    hp, flags = split_script_settings(cfg.get("hp") or {})
+    argv += flags
+    if hp:
+        argv += ["--hp", *[f"{k}={v}" for k, v in hp.items()]]
     return argv + ["--no-progress", "--no-tensorboard"]
 
 

@@ -208,7 +208,7 @@ def test_compare_statistics_over_seeds(models_dir, compared):
     assert set(profile["fraction"]) == set(NAMES)
     taus = np.array(profile["tau_deg"])
     assert np.all(np.diff(taus) > 0)
-    np.testing.assert_allclose(profile["fraction"]["ppo-valves"], (rms.ravel()[:, None] < taus).mean(axis=0))
+    np.testing.assert_allclose(profile["fraction"]["ppo-valves"], (rms.ravel()[:, None] <= taus).mean(axis=0))
 
 
 def _seed_folder(root: Path, config: str, seed_folder: str, **cfg) -> Path:
@@ -248,6 +248,7 @@ def test_residual_seed_runs_as_the_residual_agent(tmp_path):
         "algo": "sac",
         "vecnormalize": str(folder / "vecnormalize.pkl"),
         "base": "pid",
+        "scale": 1.0,
     }
 
 

@@ -71,7 +71,7 @@ def test_tiny_sweep_interrupted_resumed_and_tabled(tmp_path):
         proc = subprocess.Popen(sweep_cmd(storage), cwd=ROOT, env=ENV, stdout=out, stderr=subprocess.STDOUT)
     try:
         # Ctrl-C once a trial has finished and another is part-way (a checkpoint, not finished).
-        deadline = time.time() + 240
+        deadline = time.time() + 900  # hang guards, generous: the suite runs it beside other tests
         while True:
             states = trial_states(experiment).values()
             if any(s["status"] == "finished" for s in states) and any(
@@ -81,7 +81,7 @@ def test_tiny_sweep_interrupted_resumed_and_tabled(tmp_path):
             assert proc.poll() is None and time.time() < deadline, log.read_text()
             time.sleep(0.2)
         proc.send_signal(signal.SIGINT)
-        proc.wait(timeout=120)
+        proc.wait(timeout=600)
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -97,7 +97,7 @@ def test_tiny_sweep_interrupted_resumed_and_tabled(tmp_path):
     with pytest.raises(SystemExit, match="--resume"):
         sweep.main([str(TINY), "--storage", str(storage)])
     resume = sweep_cmd(storage, "--resume")
-    proc = subprocess.run(resume, cwd=ROOT, env=ENV, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(resume, cwd=ROOT, env=ENV, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
     after = trial_states(experiment)
