@@ -2,7 +2,8 @@
 # into models/<name>/seed<k>/: name -> baselines.train arguments (algo, control, residual, env,
 # timesteps, hp overrides); hyperparameters otherwise from baselines/hyperparams/<algo>.yml.
 # Budgets: valve-mode PPO at 3M steps (~7 min per seed alone on the 2-core machine; the 0.3.x-era
-# ppo-valves reached 0.25 deg by 3.75M steps of its 10M), pressure mode at the hyperparameter file's 7M.
+# ppo-valves reached 0.25 deg by 3.75M steps of its 10M); the residual pressure policy at 2M, plain PPO
+# in pressure mode at the hyperparameter file's 7M.
 ppo-valves:
   algo: ppo
   control: valves
@@ -19,4 +20,5 @@ residual-fuzzy-pid-pressure:
   algo: ppo
   control: pressure
   residual: fuzzy-pid
+  timesteps: 2000000
 seeds: [0, 1, 2, 3, 4]

@@ -1,0 +1,80 @@
+algo: ppo
+env: PamArmRandom-v0
+control: valves
+seed: 0
+residual: fuzzy-pid
+residual_scale: 1.0
+n_envs: 64
+n_timesteps: 3000000
+vec: native
+hyperparams_file: baselines/hyperparams/residual/ppo.yml
+hyperparams_key: PamArmRandom-v0
+hyperparams:
+  n_envs: 64
+  n_timesteps: 3000000
+  policy: MlpPolicy
+  normalize: dict(norm_obs=True, norm_reward=True)
+  n_steps: 64
+  batch_size: 1024
+  n_epochs: 5
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)
+  vec_env_wrapper:
+  - baselines.residual_vec_env.ResidualVecEnv:
+      base: fuzzy-pid
+  callback: baselines.residual_vec_env.FlipLogitCallback
+env_kwargs:
+  control: valves
+eval:
+  heldout:
+    env: PamArmRandom-v0
+    env_kwargs:
+      control: valves
+      task_kwargs:
+        split: test
+  paper_line: PamArm-v0
+  n_eval_episodes: 20
+  eval_freq: 250000
+  seed: 10000
+checkpoint_freq: 1000000
+torch_threads: 1
+versions:
+  python: 3.11.7
+  pam_gym: 0.4.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+  git: 1744fd4
+command: python -m baselines.train --algo ppo --control valves --seed 0 --out /work/main/models/residual-fuzzy-pid-valves/seed0
+  --residual fuzzy-pid --timesteps 3000000 --no-progress --no-tensorboard
+status: finished
+runs:
+- from_timesteps: 0
+  to_timesteps: 3002368
+  wall_s: 430.7
+  fps: 6971.2
+  interrupted: false
+num_timesteps: 3002368
+train_wall_s: 430.7
+final_eval:
+  results: -118.69626231493831
+  ep_lengths: 200.0
+  rms_deg: 1.2805325938872956
+  max_deg: 5.01620921407821
+  ee_rms_mm: 13.742760082346198
+  air_nl: 2.057415479785678
+  net_air_nl: 1.3312308354227165
+  switches: 216.95
+  paper_return: -52.703753884316825
+  paper_rms_deg: 0.7484605852097809
+  paper_max_deg: 2.3333132792069047
+  paper_ee_rms_mm: 6.774127396774599
+  paper_air_nl: 0.8169466867406573
+  paper_net_air_nl: 0.47673538780689395
+  paper_switches: 60.0
