@@ -78,6 +78,12 @@ def run(argv: list[str], deadline: float) -> int:
     return proc.returncode
 
 
+def _repo_relative(path: Path) -> Path:
+    """Absolute ``path`` relative to the repository when inside it (baselines.train runs there and records its
+    command in config.yml, which is committed with the seed), else absolute."""
+    return path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m baselines.train_models", description=__doc__.split("\n\n")[0])
     p.add_argument("--budget-min", type=float, default=60.0, help="wall minutes before stopping (default 60)")
@@ -93,7 +99,7 @@ def main(argv=None) -> int:
     deadline = time.monotonic() + 60.0 * args.budget_min
     for seed in seeds:  # seed-major: every configuration gets its first seeds before any gets its fifth
         for name in names:
-            out = Path(args.models) / name / f"seed{seed}"
+            out = Path(args.models).resolve() / name / f"seed{seed}"
             state = status(out)
             if state == "finished":
                 continue
@@ -101,7 +107,8 @@ def main(argv=None) -> int:
                 print(f"budget spent; next: {name} seed {seed}", flush=True)
                 return 0
             print(f"{name} seed {seed}: {'resuming' if state == 'interrupted' else 'training'}", flush=True)
-            code = run(train_argv(table[name], seed, out) + (["--resume"] if state == "interrupted" else []), deadline)
+            resume = ["--resume"] if state == "interrupted" else []
+            code = run(train_argv(table[name], seed, _repo_relative(out)) + resume, deadline)
             if time.monotonic() > deadline:  # stopped at the budget's end (checkpointed if it got that far)
                 print(f"budget spent during {name} seed {seed} (exit code {code})", flush=True)
                 return 0

@@ -3,6 +3,8 @@ interrupted ones, and stops at its budget."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -52,3 +54,11 @@ def test_bad_configurations_are_refused(tmp_path):
         train_models.load_configurations(path)
     with pytest.raises(SystemExit, match="unknown configuration"):
         train_models.main(["--configurations", str(_configurations(tmp_path)), "--only", "nope"])
+
+
+def test_committed_seeds_record_repository_relative_paths(tmp_path):
+    """config.yml records baselines.train's command; inside the repository its --out is relative."""
+    assert train_models._repo_relative(train_models.ROOT / "models" / "x" / "seed0") == Path("models/x/seed0")
+    assert train_models._repo_relative(tmp_path / "seed0") == tmp_path / "seed0"
+    argv = train_models.train_argv({"algo": "ppo", "control": "valves", "hp": {"eval_freq": 512}}, 3, Path("m/s3"))
+    assert argv[argv.index("--out") + 1] == "m/s3" and argv[argv.index("--eval-freq") + 1] == "512"

@@ -59,7 +59,7 @@ versions:
   gymnasium: 1.4.0
   numpy: 2.4.6
   git: 0b04ecd-dirty
-command: python -m baselines.train --algo ppo --control valves --seed 0 --out /work/main/models/ppo-valves/seed0
+command: python -m baselines.train --algo ppo --control valves --seed 0 --out models/ppo-valves/seed0
   --timesteps 3000000 --no-progress --no-tensorboard
 status: finished
 runs:

@@ -51,7 +51,7 @@ versions:
   gymnasium: 1.4.0
   numpy: 2.4.6
   git: f013af9-dirty
-command: python -m baselines.train --algo ppo --control valves --seed 2 --out /work/main/models/residual-fuzzy-pid-valves/seed2
+command: python -m baselines.train --algo ppo --control valves --seed 2 --out models/residual-fuzzy-pid-valves/seed2
   --residual fuzzy-pid --timesteps 3000000 --no-progress --no-tensorboard
 status: finished
 runs:
