@@ -44,6 +44,7 @@ import yaml
 
 from baselines import atomic, stats
 from baselines.evaluate import REPO_ROOT as ROOT
+from baselines.evaluate import episode_rms_deg
 from baselines.plots import figure
 
 MODELS_DIR = ROOT / "models"
@@ -153,13 +154,6 @@ def _combined(rms_pair) -> float:
     """RMS over both joints from the per-joint RMS values."""
     r = np.asarray(rms_pair, dtype=float)
     return float(np.sqrt(np.mean(r**2)))
-
-
-def episode_rms_deg(per_episode: dict) -> np.ndarray:
-    """(K,) RMS joint error [deg] of each episode, over both joints and all steps, from
-    ``baselines.evaluate``'s per-episode (K, 2) per-joint values."""
-    rms = np.asarray(per_episode["joint_error_rms_deg"], dtype=float)
-    return np.sqrt(np.mean(rms**2, axis=1))
 
 
 def summary(per_episodes: list[dict]) -> dict:

@@ -213,6 +213,13 @@ def _progress(total: int, enabled: bool):
     return tqdm(total=total, desc="evaluate", unit="step", leave=False)
 
 
+def episode_rms_deg(per_episode: dict) -> np.ndarray:
+    """(K,) RMS joint error [deg] of each episode, over both joints and all steps, from
+    :func:`summarize`'s per-episode (K, 2) per-joint values."""
+    rms = np.asarray(per_episode["joint_error_rms_deg"], dtype=float)
+    return np.sqrt(np.mean(rms**2, axis=1))
+
+
 def summarize(rec: dict[str, np.ndarray]) -> dict[str, Any]:
     """Aggregate and per-episode metrics (see the module docstring) of ``run_episodes``' record."""
     err = np.degrees(rec["error"][1:])  # (T, K, 2)

@@ -34,14 +34,13 @@ def rollout_metrics(agent, venv, seed: int) -> dict[str, np.ndarray]:
     Returns per-episode arrays: ``returns``, ``lengths``, ``rms_deg`` (RMS of both joints' errors over
     the episode), ``max_deg``, ``ee_rms_mm``, ``air_nl``, ``net_air_nl``, ``switches``.
     """
-    from baselines.evaluate import run_episodes, summarize
+    from baselines.evaluate import episode_rms_deg, run_episodes, summarize
 
     per = summarize(run_episodes(agent, venv, seed))["per_episode"]
-    rms = np.asarray(per["joint_error_rms_deg"], dtype=float)  # (K, 2)
     return {
         "returns": np.asarray(per["return"], dtype=float),
         "lengths": np.full(venv.num_envs, venv.max_episode_steps),
-        "rms_deg": np.sqrt(np.mean(rms**2, axis=1)),
+        "rms_deg": episode_rms_deg(per),
         "max_deg": np.max(np.asarray(per["joint_error_max_deg"], dtype=float), axis=1),
         "ee_rms_mm": np.asarray(per["ee_error_rms_mm"], dtype=float),
         "air_nl": np.asarray(per["air_used_nl"], dtype=float),
