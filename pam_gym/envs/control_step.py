@@ -1,6 +1,6 @@
 """One control step of a serial batch of arms in one compiled call.
 
-A step of :class:`pam_gym.envs.core.PamArmCore` chains five kernels: the action check, the pressure
+A step of :class:`pam_gym.envs.core.PamArmCore` chains six kernels: the action check, the pressure
 command law (pressure mode), the delay line, the valve toggle count (valve mode), the physics and the
 features. Called one by one from Python, each call pays numba's dispatch (a fixed cost and one per array
 argument) and the Python glue between them; for a single env that was a quarter of a step. Here they
