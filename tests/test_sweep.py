@@ -63,14 +63,13 @@ def wait_for_writers(experiment: Path, timeout: float = 60) -> None:
                     time.sleep(0.2)
 
 
-def test_tiny_sweep_interrupted_resumed_and_tabled(tmp_path):
-    storage = tmp_path / "sweeps"
+def _interrupted_sweep(storage: Path, log: Path) -> subprocess.Popen:
+    """Start the tiny sweep and send it Ctrl-C once a trial has finished and another is part-way (a
+    checkpoint, not finished); returns the ended driver."""
     experiment = storage / "tiny"
-    log = tmp_path / "first.log"
     with open(log, "w") as out:
         proc = subprocess.Popen(sweep_cmd(storage), cwd=ROOT, env=ENV, stdout=out, stderr=subprocess.STDOUT)
     try:
-        # Ctrl-C once a trial has finished and another is part-way (a checkpoint, not finished).
         deadline = time.time() + 900  # hang guards, generous: the suite runs it beside other tests
         while True:
             states = trial_states(experiment).values()
@@ -85,6 +84,19 @@ def test_tiny_sweep_interrupted_resumed_and_tabled(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
+    return proc
+
+
+def test_tiny_sweep_interrupted_resumed_and_tabled(tmp_path):
+    # On a fast machine the sweep can finish every trial before the Ctrl-C lands (exit code 0): that run
+    # tests no interruption, so the sweep is started again in a new folder, up to three times.
+    for attempt in range(3):
+        storage = tmp_path / f"sweeps{attempt}"
+        experiment = storage / "tiny"
+        log = tmp_path / f"first{attempt}.log"
+        proc = _interrupted_sweep(storage, log)
+        if proc.returncode != 0:
+            break
     assert proc.returncode == 130, log.read_text()
     assert "Continue with the same command plus --resume" in log.read_text()
     wait_for_writers(experiment)
