@@ -7,14 +7,17 @@ arguments; ``hp`` may also set baselines.train's eval_freq, n_eval_episodes and 
 passed as their flags) and their seeds. Each (configuration, seed) trains into ``models/<name>/seed<k>/``
 with ``python -m baselines.train ... --seed k --out models/<name>/seed<k>``: a finished seed is skipped, an
 interrupted one resumes from its last checkpoint (``--resume``), so the script can be run again and
-again until every seed is done. It starts no new run once ``--budget-min`` minutes have passed, and a
-run still going at the budget's end is stopped with SIGTERM, which makes baselines.train write a
-checkpoint (the next call resumes it).
+again until every seed is done. A finished seed whose recorded budget is below the configuration's
+``timesteps`` is extended: its saved model continues to the new total (allowed only where no schedule
+depends on the total budget, so that the extended run is the run a longer budget would have trained).
+It starts no new run once ``--budget-min`` minutes have passed, and a run still going at the budget's
+end is stopped with SIGTERM, which makes baselines.train write a checkpoint (the next call resumes it).
 """
 
 from __future__ import annotations
 
 import argparse
+import shutil
 import signal
 import subprocess
 import sys
@@ -24,12 +27,13 @@ from pathlib import Path
 import yaml
 
 from baselines.train_checkpoints import list_checkpoints
-from baselines.train_config import split_script_settings
+from baselines.train_config import OFF_POLICY, split_script_settings
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGURATIONS = Path(__file__).resolve().parent / "models.yml"
 #: Arguments a configuration may set (the rest is baselines.train's defaults and hyperparameter file).
 KEYS = ("algo", "control", "residual", "env", "timesteps", "hp")
+VERBS = {"new": "training", "interrupted": "resuming", "extend": "extending to the configured budget"}
 
 
 def load_configurations(path: Path = CONFIGURATIONS) -> tuple[dict[str, dict], list[int]]:
@@ -58,13 +62,39 @@ def train_argv(cfg: dict, seed: int, out: Path) -> list[str]:
     return argv + ["--no-progress", "--no-tensorboard"]
 
 
-def status(out: Path) -> str:
-    """ "finished", "interrupted" (checkpoints to resume from) or "new"."""
+def status(out: Path, timesteps: int | None = None) -> str:
+    """ "finished", "extend" (finished, with a recorded budget below ``timesteps``), "interrupted"
+    (checkpoints to resume from) or "new"."""
     cfg_path = out / "config.yml"
     if (out / "model.zip").is_file() and cfg_path.is_file():
-        if (yaml.safe_load(cfg_path.read_text()) or {}).get("status") == "finished":
-            return "finished"
+        cfg = yaml.safe_load(cfg_path.read_text()) or {}
+        if cfg.get("status") == "finished":
+            return "extend" if timesteps is not None and int(cfg["n_timesteps"]) < timesteps else "finished"
     return "interrupted" if list_checkpoints(out / "checkpoints") else "new"
+
+
+def checkpoint_final_model(out: Path) -> None:
+    """Make a finished seed resumable from its saved model: model.zip and vecnormalize.pkl are written as a
+    checkpoint's files are (``baselines.train_checkpoints.save_checkpoint``), so they are copied in as
+    the checkpoint at the recorded step count unless that checkpoint is still there. SystemExit when the
+    run cannot be extended: a hyperparameter schedule over the total budget ("lin_...") would restart
+    from a different point, and an off-policy run needs its replay buffer."""
+    cfg = yaml.safe_load((out / "config.yml").read_text())
+    schedules = sorted(k for k, v in (cfg.get("hyperparams") or {}).items() if str(v).startswith("lin_"))
+    if schedules:
+        raise SystemExit(
+            f"error: {out} cannot be extended to a longer budget: {schedules} follow the total budget; "
+            f"delete the folder to train it again"
+        )
+    steps, folder = int(cfg["num_timesteps"]), out / "checkpoints"
+    if steps in list_checkpoints(folder):
+        return
+    if cfg["algo"] in OFF_POLICY:
+        raise SystemExit(f"error: {out}: extending {cfg['algo']} needs its replay-buffer checkpoint at {steps} steps")
+    folder.mkdir(exist_ok=True)
+    if (out / "vecnormalize.pkl").is_file():
+        shutil.copyfile(out / "vecnormalize.pkl", folder / f"rl_model_vecnormalize_{steps}_steps.pkl")
+    shutil.copyfile(out / "model.zip", folder / f"rl_model_{steps}_steps.zip")  # last: a zip marks it complete
 
 
 def run(argv: list[str], deadline: float) -> int:
@@ -100,14 +130,16 @@ def main(argv=None) -> int:
     for seed in seeds:  # seed-major: every configuration gets its first seeds before any gets its fifth
         for name in names:
             out = Path(args.models).resolve() / name / f"seed{seed}"
-            state = status(out)
+            state = status(out, table[name].get("timesteps"))
             if state == "finished":
                 continue
             if time.monotonic() > deadline:
                 print(f"budget spent; next: {name} seed {seed}", flush=True)
                 return 0
-            print(f"{name} seed {seed}: {'resuming' if state == 'interrupted' else 'training'}", flush=True)
-            resume = ["--resume"] if state == "interrupted" else []
+            if state == "extend":
+                checkpoint_final_model(out)
+            print(f"{name} seed {seed}: {VERBS[state]}", flush=True)
+            resume = ["--resume"] if state in ("interrupted", "extend") else []
             code = run(train_argv(table[name], seed, _repo_relative(out)) + resume, deadline)
             if time.monotonic() > deadline:  # stopped at the budget's end (checkpointed if it got that far)
                 print(f"budget spent during {name} seed {seed} (exit code {code})", flush=True)

@@ -62,3 +62,30 @@ def test_committed_seeds_record_repository_relative_paths(tmp_path):
     assert train_models._repo_relative(tmp_path / "seed0") == tmp_path / "seed0"
     argv = train_models.train_argv({"algo": "ppo", "control": "valves", "hp": {"eval_freq": 512}}, 3, Path("m/s3"))
     assert argv[argv.index("--out") + 1] == "m/s3" and argv[argv.index("--eval-freq") + 1] == "512"
+
+
+def test_a_larger_budget_extends_a_finished_seed_from_its_saved_model(tmp_path, capsys):
+    """Raising a configuration's timesteps continues its finished seeds from model.zip (no checkpoints are
+    committed), appending to the run log and the evaluations; a budget-dependent schedule is refused."""
+    conf, models = _configurations(tmp_path, seeds=(0,)), tmp_path / "models"
+    table = yaml.safe_load(conf.read_text())
+    table["tiny"]["hp"]["learning_rate"] = 3.0e-4  # constant (pressure mode's file decays it over the budget)
+    conf.write_text(yaml.safe_dump(table))
+    args = ["--configurations", str(conf), "--models", str(models), "--only", "tiny"]
+    assert train_models.main(args) == 0
+    out = models / "tiny" / "seed0"
+    for p in (out / "checkpoints").iterdir():
+        p.unlink()
+    table["tiny"]["timesteps"] = 256
+    conf.write_text(yaml.safe_dump(table))
+    assert train_models.status(out, 256) == "extend"
+    assert train_models.main(args) == 0
+    assert "tiny seed 0: extending" in capsys.readouterr().out
+    cfg = yaml.safe_load((out / "config.yml").read_text())
+    assert cfg["status"] == "finished" and cfg["n_timesteps"] == 256 and cfg["num_timesteps"] >= 256
+    assert [r["from_timesteps"] for r in cfg["runs"]] == [0, cfg["runs"][0]["to_timesteps"]]
+    assert train_models.status(out, 256) == "finished"
+    cfg["hyperparams"]["learning_rate"] = "lin_3.0e-4"
+    (out / "config.yml").write_text(yaml.safe_dump(cfg))
+    with pytest.raises(SystemExit, match=r"cannot be extended.*\['learning_rate'\]"):
+        train_models.checkpoint_final_model(out)
