@@ -16,7 +16,7 @@ clients that take only an id. ``gym.make_vec(id, num_envs=N)`` returns the nativ
 
 import gymnasium as gym
 
-__version__ = "0.4.0"
+__version__ = "0.4.1"
 
 #: Registered ids -> (task, episode length in control steps at the default 100 Hz). The env truncates
 #: itself at the end of its task, at any control_hz; ``env.spec.max_episode_steps`` reports it.

@@ -18,7 +18,7 @@ CLOSED = np.zeros(8, dtype=np.int8)
 ALL_INLETS = np.array([1, 0, 1, 0, 1, 0, 1, 0], dtype=np.int8)
 ALL_OUTLETS = np.array([0, 1, 0, 1, 0, 1, 0, 1], dtype=np.int8)
 INFLATE_A_EXHAUST_B = np.array([1, 0, 0, 1, 0, 0, 0, 0], dtype=np.int8)  # drives theta2 to its upper stop
-TERMS = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact")
+TERMS = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact", "tracking_far")
 L1, L2 = 0.52, 0.352  # paper section 5 [m]
 
 
@@ -199,7 +199,15 @@ def _random_valve_actions(n, seed=0, p_toggle=0.3):
     "weights",
     [
         None,
-        {"tracking": 0.5, "ee_tracking": 2.0, "air": 1.0, "net_air": 0.2, "switching": 0.3, "contact": 4.0},
+        {
+            "tracking": 0.5,
+            "ee_tracking": 2.0,
+            "air": 1.0,
+            "net_air": 0.2,
+            "switching": 0.3,
+            "contact": 4.0,
+            "tracking_far": 1.5,
+        },
         {"tracking": 0.0, "air": 0.0},
     ],
 )
@@ -221,7 +229,8 @@ def test_reward_is_the_weighted_sum_of_the_terms(control, weights):
         for k in TERMS:
             assert terms[k] <= 0.0, k  # every term is a cost
             nonzero[k] |= terms[k] != 0.0
-    expected_nonzero = {"tracking", "ee_tracking", "air", "net_air"} | ({"switching"} if control == "valves" else set())
+    expected_nonzero = {"tracking", "ee_tracking", "air", "net_air", "tracking_far"}
+    expected_nonzero |= {"switching"} if control == "valves" else set()
     assert {k for k, v in nonzero.items() if v} >= expected_nonzero
 
 
@@ -250,6 +259,7 @@ def test_reward_terms_match_their_documented_definitions():
         vented -= r["net_air"] * 0.01
         assert r["switching"] == -(info["valve_switches"] - switches_prev) / 8.0
         assert r["contact"] == -float(np.sum(info["contact"]))
+        assert r["tracking_far"] == pytest.approx(-float(np.sum(e**2)), rel=1e-12)
         np.testing.assert_allclose(info["joint_error"], info["desired_angles"] - info["angles"], atol=1e-12)
         air_prev, stored_prev, switches_prev = info["air_used"], info["air_stored"], info["valve_switches"]
     # summed over the episode, net_air is the episode's net air: air drawn minus the change of air stored

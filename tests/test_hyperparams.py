@@ -116,7 +116,8 @@ def test_entry_builds_the_model(path, key):
 @pytest.mark.parametrize("path", RESIDUAL, ids=[name(f) for f in RESIDUAL])
 def test_residual_entries_are_the_plain_ones_plus_the_wrapper(path):
     """A residual file repeats its algorithm's file (rl_zoo3 reads one file): every value is the same
-    except the residual keys, and policy_kwargs differs at most by log_std_init."""
+    except the residual keys, policy_kwargs differs at most by log_std_init, and the plain entries' far-field
+    shaping (env_kwargs) is left out: a residual policy starts at its base's precision."""
     plain, residual = table(train.HYPERPARAMS_DIR / path.name), table(path)
     assert residual.keys() == plain.keys()
     assert residual[train.SCRIPT_SECTION] == plain[train.SCRIPT_SECTION]
@@ -124,7 +125,7 @@ def test_residual_entries_are_the_plain_ones_plus_the_wrapper(path):
         hp, base = residual[key], plain[key]
         assert train.residual_kwargs(hp)["base"] == "pid", key
         rest = {k: v for k, v in hp.items() if k not in ("vec_env_wrapper", "callback", "policy_kwargs")}
-        assert rest == {k: v for k, v in base.items() if k != "policy_kwargs"}, key
+        assert rest == {k: v for k, v in base.items() if k not in ("policy_kwargs", "env_kwargs")}, key
         pk = train.evaluate("policy_kwargs", hp["policy_kwargs"])
         pk.pop("log_std_init", None)
         assert pk == train.evaluate("policy_kwargs", base["policy_kwargs"]), key

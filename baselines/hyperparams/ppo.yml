@@ -30,6 +30,9 @@ PamArmRandom-v0: &ppo_valves
   ent_coef: 0.0
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
+  # The far-field shaping term (PamArmEnv's docstring, "tracking_far"): learning from scratch starts tens of
+  # degrees off, where the bounded tracking kernels are flat.
+  env_kwargs: {reward_weights: {tracking_far: 1.0}}
 PamArmRandomPressure-v0: &ppo_pressure
   <<: *ppo_valves
   n_timesteps: 7000000

@@ -46,6 +46,7 @@ DEFAULT_REWARD_WEIGHTS = {
     "net_air": 0.05,
     "switching": 0.01,
     "contact": 1.0,
+    "tracking_far": 0.0,
 }
 
 #: Ranges of the multiplicative factors drawn once per episode, as "group.field": (the "default" preset's

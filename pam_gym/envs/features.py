@@ -18,7 +18,7 @@ from pam_gym.jit import inline, kernel, parallel_kernel
 from pam_gym.sim.params import I_L1, I_L2, I_P_ATM, I_TH_MAX1, I_TH_MAX2, I_TH_MIN1, I_TH_MIN2, RHO_ANR_KG_PER_M3
 
 #: Reward term order in the ``terms`` array (names as in the env's info["rewards"]).
-TERM_NAMES = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact")
+TERM_NAMES = ("tracking", "ee_tracking", "air", "net_air", "switching", "contact", "tracking_far")
 #: Scales of the bounded tracking kernels: each error e costs mean over the scales of 1 - exp(-(e/s)^2),
 #: so that the term stays in [-1, 0] and still has a slope from 0.005 deg to tens of degrees (the precise
 #: classical controllers track at 0.02-0.03 deg RMS, where the 0.01 deg kernel is what still counts).
@@ -136,6 +136,7 @@ def _arm_features(i, args):
     stored_prev[i] = stored
     terms[i, 4] = -toggles[i] / 8.0
     terms[i, 5] = -((1.0 if c1 else 0.0) + (1.0 if c2 else 0.0))
+    terms[i, 6] = -(e1 * e1 + e2 * e2)  # [rad^2]: the far-field slope the bounded kernels lack
     d[D_AIR_STORED_NL] = stored / KG_PER_NL
     r = 0.0
     for term in range(terms.shape[1]):  # not k: k indexes the desired path below
@@ -178,7 +179,7 @@ def compute_features(*args):
     (0 = off); p_max_gauge [Pa] pressure scale; air_prev (N,) air drawn [kg] and stored_prev (N,) gas
     in the four muscles [kg] at the previous call, updated to the current values (at t = 0, the
     episode's start, stored_prev is taken as it stands); toggles (N,) valve switches this step; weights
-    (6,) reward weights in the order of TERM_NAMES. Outputs: obs (N, D) float32, terms (N, 6) raw reward
+    (7,) reward weights in the order of TERM_NAMES. Outputs: obs (N, D) float32, terms (N, 7) raw reward
     terms, reward (N,) their weighted sum (summed in a fixed
     order, so a batch gives the same bits as single arms), diag (N, N_DIAG) the info quantities in the
     layout of the DIAG_* slices (true joint errors theta_d - theta [rad], pressures [Pa abs], desired and

@@ -92,6 +92,12 @@ class PamArmEnv(gym.Env):
       as drawing that air would.
     - ``switching`` [0.01]: -(valve state changes this step) / 8 (valves mode; 0 otherwise).
     - ``contact`` [1.0]: -(number of joints on an end stop).
+    - ``tracking_far`` [0.0]: -(e_1^2 + e_2^2) in rad^2, a shaping term for learning from scratch. The
+      bounded kernels are flat beyond ~20 deg, where an untrained policy tracks, so a policy that has
+      to find the target from there sees almost no slope (plain PPO in pressure mode stayed at ~31 deg
+      RMS after 0.75M steps); this term keeps one at every distance and is negligible near the target
+      (3e-4 at 1 deg on both joints, against the kernels' 0.25). With weight 1 the same PPO reached
+      0.15 deg in 2M steps (docs/rl_baselines.md). Bounded in practice by the joint ranges.
 
     ## Starting State
     The arm rests at the trajectory's start (the paper's (0, 90) deg for every task) with B and C at
@@ -145,6 +151,8 @@ class PamArmEnv(gym.Env):
       terms as ``info["reward_<term>"]``, for clients such as batched TorchRL that need flat keys).
 
     ## Version History
+    - v0 (pam-gym 0.4.1): the reward term ``tracking_far`` (weight 0, so the default reward, the
+      observation and the physics are 0.4.0's, bit for bit); ``info["rewards"]`` gains its key.
     - v0 (pam-gym 0.4.0): a reward and an observation a policy can learn from (the physics is 0.3.1's).
       The tracking term is bounded, a sum of exponential kernels at 0.01, 0.1, 1 and 10 deg (before:
       -(e1^2 + e2^2) / 0.02^2, unbounded), and so is ``ee_tracking``; the new term ``net_air`` (weight

@@ -4,7 +4,8 @@
 # controller (baselines.train --residual BASE replaces it; agents.residual.BASES), its scale the pressure
 # correction's (default 1). Pressure: the Gaussian starts narrow (std exp(-2.5) = 0.08 of a pressure
 # step), so exploration stays near the base's precision; valves: FlipLogitCallback starts the flip logits
-# at agents.residual.FLIP_LOGIT.
+# at agents.residual.FLIP_LOGIT. No far-field shaping (ppo.yml's env_kwargs): a residual policy starts at
+# its base's precision, where the bounded kernels have the slope.
 
 baselines.train:
   eval_freq: 250000
