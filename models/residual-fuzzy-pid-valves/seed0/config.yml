@@ -5,13 +5,13 @@ seed: 0
 residual: fuzzy-pid
 residual_scale: 1.0
 n_envs: 64
-n_timesteps: 3000000
+n_timesteps: 6000000
 vec: native
 hyperparams_file: baselines/hyperparams/residual/ppo.yml
 hyperparams_key: PamArmRandom-v0
 hyperparams:
   n_envs: 64
-  n_timesteps: 3000000
+  n_timesteps: 6000000
   policy: MlpPolicy
   normalize: dict(norm_obs=True, norm_reward=True)
   n_steps: 64
@@ -50,9 +50,9 @@ versions:
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
   numpy: 2.4.6
-  git: 1744fd4
+  git: e15ec34-dirty
 command: python -m baselines.train --algo ppo --control valves --seed 0 --out models/residual-fuzzy-pid-valves/seed0
-  --residual fuzzy-pid --timesteps 3000000 --no-progress --no-tensorboard
+  --residual fuzzy-pid --timesteps 6000000 --no-progress --no-tensorboard --resume
 status: finished
 runs:
 - from_timesteps: 0
@@ -60,21 +60,26 @@ runs:
   wall_s: 430.7
   fps: 6971.2
   interrupted: false
-num_timesteps: 3002368
-train_wall_s: 430.7
+- from_timesteps: 3002368
+  to_timesteps: 6000640
+  wall_s: 228.9
+  fps: 13097.1
+  interrupted: false
+num_timesteps: 6000640
+train_wall_s: 659.6
 final_eval:
-  results: -118.69626231493831
+  results: -60.13306268739077
   ep_lengths: 200.0
-  rms_deg: 1.2805325938872956
-  max_deg: 5.01620921407821
-  ee_rms_mm: 13.742760082346198
-  air_nl: 2.057415479785678
-  net_air_nl: 1.3312308354227165
-  switches: 216.95
-  paper_return: -52.703753884316825
-  paper_rms_deg: 0.7484605852097809
-  paper_max_deg: 2.3333132792069047
-  paper_ee_rms_mm: 6.774127396774599
-  paper_air_nl: 0.8169466867406573
-  paper_net_air_nl: 0.47673538780689395
-  paper_switches: 60.0
+  rms_deg: 0.06660033334103399
+  max_deg: 0.27057595319050093
+  ee_rms_mm: 0.704522202304571
+  air_nl: 1.9804993558722888
+  net_air_nl: 1.346359003182715
+  switches: 419.7
+  paper_return: -24.281695583269546
+  paper_rms_deg: 0.04495990281105674
+  paper_max_deg: 0.15290890780554603
+  paper_ee_rms_mm: 0.38536787859575083
+  paper_air_nl: 1.1177880881744704
+  paper_net_air_nl: 0.5173183549620675
+  paper_switches: 207.0
