@@ -5,13 +5,13 @@ seed: 2
 residual: fuzzy-pid
 residual_scale: 1.0
 n_envs: 64
-n_timesteps: 3000000
+n_timesteps: 6000000
 vec: native
 hyperparams_file: baselines/hyperparams/residual/ppo.yml
 hyperparams_key: PamArmRandom-v0
 hyperparams:
   n_envs: 64
-  n_timesteps: 3000000
+  n_timesteps: 6000000
   policy: MlpPolicy
   normalize: dict(norm_obs=True, norm_reward=True)
   n_steps: 64
@@ -45,14 +45,14 @@ checkpoint_freq: 1000000
 torch_threads: 1
 versions:
   python: 3.11.7
-  pam_gym: 0.4.0
+  pam_gym: 0.4.1
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
   numpy: 2.4.6
-  git: f013af9-dirty
+  git: 9212807-dirty
 command: python -m baselines.train --algo ppo --control valves --seed 2 --out models/residual-fuzzy-pid-valves/seed2
-  --residual fuzzy-pid --timesteps 3000000 --no-progress --no-tensorboard
+  --residual fuzzy-pid --timesteps 6000000 --no-progress --no-tensorboard --resume
 status: finished
 runs:
 - from_timesteps: 0
@@ -60,21 +60,26 @@ runs:
   wall_s: 234.7
   fps: 12790.3
   interrupted: false
-num_timesteps: 3002368
-train_wall_s: 234.7
+- from_timesteps: 3002368
+  to_timesteps: 6000640
+  wall_s: 187.7
+  fps: 15977.1
+  interrupted: false
+num_timesteps: 6000640
+train_wall_s: 422.4
 final_eval:
-  results: -113.81285379898675
+  results: -55.74917676405691
   ep_lengths: 200.0
-  rms_deg: 1.0168802728941173
-  max_deg: 3.7617900649377076
-  ee_rms_mm: 12.628175356939106
-  air_nl: 1.7134564529744694
-  net_air_nl: 1.2814273904825448
-  switches: 206.15
-  paper_return: -51.23053487036237
-  paper_rms_deg: 0.9749612384253101
-  paper_max_deg: 3.4855320912901546
-  paper_ee_rms_mm: 8.466626041254196
-  paper_air_nl: 0.6671162153768028
-  paper_net_air_nl: 0.5230736989954933
-  paper_switches: 85.0
+  rms_deg: 0.05290281729534833
+  max_deg: 0.20747844084326622
+  ee_rms_mm: 0.5345619828954079
+  air_nl: 1.929105386823472
+  net_air_nl: 1.3721190608540552
+  switches: 417.7
+  paper_return: -22.793333331158138
+  paper_rms_deg: 0.04135014359733941
+  paper_max_deg: 0.1576899675134491
+  paper_ee_rms_mm: 0.40846025889862314
+  paper_air_nl: 0.879049830141975
+  paper_net_air_nl: 0.33749390504769117
+  paper_switches: 153.0

@@ -5,13 +5,13 @@ seed: 3
 residual: fuzzy-pid
 residual_scale: 1.0
 n_envs: 64
-n_timesteps: 3000000
+n_timesteps: 6000000
 vec: native
 hyperparams_file: baselines/hyperparams/residual/ppo.yml
 hyperparams_key: PamArmRandom-v0
 hyperparams:
   n_envs: 64
-  n_timesteps: 3000000
+  n_timesteps: 6000000
   policy: MlpPolicy
   normalize: dict(norm_obs=True, norm_reward=True)
   n_steps: 64
@@ -45,14 +45,14 @@ checkpoint_freq: 1000000
 torch_threads: 1
 versions:
   python: 3.11.7
-  pam_gym: 0.4.0
+  pam_gym: 0.4.1
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
   numpy: 2.4.6
-  git: 4cbf571
+  git: 9212807-dirty
 command: python -m baselines.train --algo ppo --control valves --seed 3 --out models/residual-fuzzy-pid-valves/seed3
-  --residual fuzzy-pid --timesteps 3000000 --no-progress --no-tensorboard
+  --residual fuzzy-pid --timesteps 6000000 --no-progress --no-tensorboard --resume
 status: finished
 runs:
 - from_timesteps: 0
@@ -60,21 +60,26 @@ runs:
   wall_s: 173.4
   fps: 17312.3
   interrupted: false
-num_timesteps: 3002368
-train_wall_s: 173.4
+- from_timesteps: 3002368
+  to_timesteps: 6000640
+  wall_s: 169.3
+  fps: 17712.6
+  interrupted: false
+num_timesteps: 6000640
+train_wall_s: 342.7
 final_eval:
-  results: -117.94264530504101
+  results: -57.07280201931186
   ep_lengths: 200.0
-  rms_deg: 1.0278402300138376
-  max_deg: 3.7469117157310103
-  ee_rms_mm: 11.093302337129572
-  air_nl: 1.9394172297975298
-  net_air_nl: 1.361148207125893
-  switches: 205.85
-  paper_return: -56.36948291816608
-  paper_rms_deg: 0.9923770491771476
-  paper_max_deg: 3.226794328354903
-  paper_ee_rms_mm: 9.18741134065589
-  paper_air_nl: 0.7547417412821532
-  paper_net_air_nl: 0.6349410499641869
-  paper_switches: 96.0
+  rms_deg: 0.0547798135709104
+  max_deg: 0.2085736342935117
+  ee_rms_mm: 0.6092117449597778
+  air_nl: 1.9618182232159693
+  net_air_nl: 1.3233352412665669
+  switches: 421.75
+  paper_return: -25.884801709911226
+  paper_rms_deg: 0.04884078727646913
+  paper_max_deg: 0.18859538165490064
+  paper_ee_rms_mm: 0.41071467042964377
+  paper_air_nl: 1.2708693960884139
+  paper_net_air_nl: 0.6902836145121796
+  paper_switches: 235.0

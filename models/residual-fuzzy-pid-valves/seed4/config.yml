@@ -5,13 +5,13 @@ seed: 4
 residual: fuzzy-pid
 residual_scale: 1.0
 n_envs: 64
-n_timesteps: 3000000
+n_timesteps: 6000000
 vec: native
 hyperparams_file: baselines/hyperparams/residual/ppo.yml
 hyperparams_key: PamArmRandom-v0
 hyperparams:
   n_envs: 64
-  n_timesteps: 3000000
+  n_timesteps: 6000000
   policy: MlpPolicy
   normalize: dict(norm_obs=True, norm_reward=True)
   n_steps: 64
@@ -45,14 +45,14 @@ checkpoint_freq: 1000000
 torch_threads: 1
 versions:
   python: 3.11.7
-  pam_gym: 0.4.0
+  pam_gym: 0.4.1
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
   numpy: 2.4.6
-  git: 4cbf571
+  git: 9212807-dirty
 command: python -m baselines.train --algo ppo --control valves --seed 4 --out models/residual-fuzzy-pid-valves/seed4
-  --residual fuzzy-pid --timesteps 3000000 --no-progress --no-tensorboard
+  --residual fuzzy-pid --timesteps 6000000 --no-progress --no-tensorboard --resume
 status: finished
 runs:
 - from_timesteps: 0
@@ -60,21 +60,26 @@ runs:
   wall_s: 178.8
   fps: 16795.7
   interrupted: false
-num_timesteps: 3002368
-train_wall_s: 178.8
+- from_timesteps: 3002368
+  to_timesteps: 6000640
+  wall_s: 179.6
+  fps: 16693.9
+  interrupted: false
+num_timesteps: 6000640
+train_wall_s: 358.4
 final_eval:
-  results: -116.63452416725131
+  results: -57.86271456615155
   ep_lengths: 200.0
-  rms_deg: 1.025109599207792
-  max_deg: 3.905215273711766
-  ee_rms_mm: 12.005704155132607
-  air_nl: 1.965193571452772
-  net_air_nl: 1.2283018510944455
-  switches: 196.4
-  paper_return: -53.78515170622277
-  paper_rms_deg: 0.8537324921201234
-  paper_max_deg: 3.209632396049182
-  paper_ee_rms_mm: 8.087343501010645
-  paper_air_nl: 0.6881429700145097
-  paper_net_air_nl: 0.4101332852574767
-  paper_switches: 66.0
+  rms_deg: 0.05756560911653016
+  max_deg: 0.22807345943609209
+  ee_rms_mm: 0.6226217571300185
+  air_nl: 1.926997564496943
+  net_air_nl: 1.2097309474904887
+  switches: 418.85
+  paper_return: -27.308134875022777
+  paper_rms_deg: 0.045476886308550915
+  paper_max_deg: 0.16849809311981376
+  paper_ee_rms_mm: 0.4818294209543861
+  paper_air_nl: 1.0163486664442103
+  paper_net_air_nl: 0.3181074840681377
+  paper_switches: 184.0
