@@ -1,17 +1,17 @@
 # The learned configurations of results/compare (issue 14), trained by `python -m baselines.train_models`
 # into models/<name>/seed<k>/: name -> baselines.train arguments (algo, control, residual, env,
 # timesteps, hp overrides); hyperparameters otherwise from baselines/hyperparams/<algo>.yml.
-# Budgets: valve-mode PPO at 3M steps (~4-7 min per seed alone on the 2-core machine; the 0.3.x-era
-# ppo-valves reached 0.25 deg by 3.75M steps of its 10M); the residual valve policy at 6M (its first
-# 3M-step seeds were still improving, and were extended: constant learning rate, so the extended run is
-# the longer one); the residual pressure policy at 2M, plain PPO in pressure mode at the hyperparameter
-# file's 7M. The plain PPO entries of the hyperparameter file add the far-field shaping term
-# (reward_weights tracking_far 1, pam-gym 0.4.1); the residual ones do not. Train one run at a time: two at once on 2 cores ran at ~1.5k steps/s each against ~14k
-# alone (numba's parallel kernels of both contend for the cores).
+# Budgets: valve-mode PPO, plain and residual, at 6M steps (~7 min per seed alone on the 2-core
+# machine; their first 3M-step seeds were still improving and were extended: constant learning rate, so
+# the extended run is the longer one); the residual pressure policy at 2M, plain PPO in pressure mode at
+# the hyperparameter file's 3M. The plain PPO entries of the hyperparameter file add the far-field
+# shaping term (reward_weights tracking_far 1, pam-gym 0.4.1); the residual ones do not. Train one run
+# at a time: two at once on 2 cores ran at ~1.5k steps/s each against ~14k alone (numba's parallel
+# kernels of both contend for the cores).
 ppo-valves:
   algo: ppo
   control: valves
-  timesteps: 3000000
+  timesteps: 6000000
 residual-fuzzy-pid-valves:
   algo: ppo
   control: valves

@@ -5,9 +5,9 @@
 # policy_kwargs and normalize are Python expressions over dict and nn (rl_zoo3 would add gamma to a YAML
 # dict in place, and so to the config.yml it saves), "lin_<x>" is a linear decay from x to 0.
 # Floats need a dot (3.0e-4): yaml.safe_load reads "3e-4" as a string.
-# Budgets: at most 30 min on the 2-core machine, measured with other jobs sharing the cores:
-# valves 10M steps in 15.5-26 min (10.7k-6.4k fps), pressure 7M in 23 min (5.0k fps; the pressure-mode
-# simulation costs more per step). Learned valve policies: see docs/rl_baselines.md.
+# Budgets (docs/rl_baselines.md has the runs): valves 10M steps (~13-16k steps/s alone on the 2-core
+# machine); pressure 3M: a 7M-step run on this schedule tracked best near 3M (0.018 deg on the training
+# evaluation) and then drifted to 0.54 deg by 7M.
 
 # baselines.train's own settings (not an env id, so rl_zoo3 never reads them).
 baselines.train:
@@ -35,7 +35,7 @@ PamArmRandom-v0: &ppo_valves
   env_kwargs: {reward_weights: {tracking_far: 1.0}}
 PamArmRandomPressure-v0: &ppo_pressure
   <<: *ppo_valves
-  n_timesteps: 7000000
+  n_timesteps: 3000000
   learning_rate: lin_3.0e-4
 PamArm-v0:
   <<: *ppo_valves
