@@ -1,0 +1,88 @@
+algo: ppo
+env: PamArmRandom-v0
+control: valves
+seed: 3
+residual: null
+residual_scale: null
+n_envs: 64
+n_timesteps: 6000000
+vec: native
+hyperparams_file: baselines/hyperparams/ppo.yml
+hyperparams_key: PamArmRandom-v0
+hyperparams:
+  n_envs: 64
+  n_timesteps: 6000000
+  policy: MlpPolicy
+  normalize: dict(norm_obs=True, norm_reward=True)
+  n_steps: 64
+  batch_size: 1024
+  n_epochs: 5
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)
+  env_kwargs:
+    reward_weights:
+      tracking_far: 1.0
+env_kwargs:
+  reward_weights:
+    tracking_far: 1.0
+  control: valves
+eval:
+  heldout:
+    env: PamArmRandom-v0
+    env_kwargs:
+      reward_weights:
+        tracking_far: 1.0
+      control: valves
+      task_kwargs:
+        split: test
+  paper_line: PamArm-v0
+  n_eval_episodes: 20
+  eval_freq: 250000
+  seed: 10000
+checkpoint_freq: 1000000
+torch_threads: 1
+versions:
+  python: 3.11.7
+  pam_gym: 0.4.1
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+  git: 5537c78-dirty
+command: python -m baselines.train --algo ppo --control valves --seed 3 --out models/ppo-valves/seed3
+  --timesteps 6000000 --no-progress --no-tensorboard --resume
+status: finished
+runs:
+- from_timesteps: 0
+  to_timesteps: 3002368
+  wall_s: 153.2
+  fps: 19604.1
+  interrupted: false
+- from_timesteps: 3002368
+  to_timesteps: 6000640
+  wall_s: 221.4
+  fps: 13544.8
+  interrupted: false
+num_timesteps: 6000640
+train_wall_s: 374.6
+final_eval:
+  results: -75.13966199512059
+  ep_lengths: 200.0
+  rms_deg: 0.16566771686551462
+  max_deg: 0.5667129187173761
+  ee_rms_mm: 2.3481430989070597
+  air_nl: 1.92632243777852
+  net_air_nl: 1.0951683629239164
+  switches: 283.45
+  paper_return: -31.844407844306584
+  paper_rms_deg: 0.09629075048372283
+  paper_max_deg: 0.257785039554896
+  paper_ee_rms_mm: 1.0848209882863054
+  paper_air_nl: 1.052447297060726
+  paper_net_air_nl: 0.3232167462167559
+  paper_switches: 125.0
