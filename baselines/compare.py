@@ -439,10 +439,13 @@ def trained_models_section(specs: dict, learned: list[str]) -> list[str]:
         for run in specs[n]["runs"]:
             c = run["config"]
             algo = f"{c['algo']} (residual on {c['residual']})" if c.get("residual") else c["algo"]
-            fps = [r["fps"] for r in c.get("runs") or [] if r.get("fps")]
+            # Over all its runs (an interrupted or extended seed has several): steps trained / wall time.
+            parts = [r for r in c.get("runs") or [] if r.get("wall_s")]
+            steps = sum(r["to_timesteps"] - r["from_timesteps"] for r in parts)
+            wall = sum(r["wall_s"] for r in parts)
             lines.append(
                 f"| {n} | {run['run']} | {algo} | {c['env']} | {c.get('num_timesteps', c.get('n_timesteps'))} | "
-                f"{c.get('train_wall_s', '')} | {f'{np.mean(fps):,.0f}' if fps else ''} |"
+                f"{c.get('train_wall_s', '')} | {f'{steps / wall:,.0f}' if wall else ''} |"
             )
     return [*lines, ""]
 

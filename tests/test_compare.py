@@ -271,3 +271,14 @@ def test_seeds_of_a_configuration_must_match(tmp_path, changes, match):
 def test_unknown_agent_is_a_clear_error(tmp_path):
     with pytest.raises(SystemExit, match="unknown agent"):
         compare.main(["--agents", "nope", "--models", str(tmp_path), "--out", str(tmp_path / "o")])
+
+
+def test_trained_models_fps_is_steps_over_wall_time_across_runs():
+    """An extended seed has several runs: its fps is all steps over all wall time, not a mean of rates."""
+    runs = [
+        {"from_timesteps": 0, "to_timesteps": 3000, "wall_s": 3.0, "fps": 1000.0},
+        {"from_timesteps": 3000, "to_timesteps": 6000, "wall_s": 1.0, "fps": 3000.0},
+    ]
+    cfg = {"algo": "ppo", "env": "PamArmRandom-v0", "num_timesteps": 6000, "train_wall_s": 4.0, "runs": runs}
+    lines = compare.trained_models_section({"x": {"runs": [{"run": "seed0", "config": cfg}]}}, ["x"])
+    assert "| x | seed0 | ppo | PamArmRandom-v0 | 6000 | 4.0 | 1,500 |" in lines

@@ -32,7 +32,7 @@ PamArmRandom-v0: &ppo_valves
   callback: baselines.residual_vec_env.FlipLogitCallback
 PamArmRandomPressure-v0: &ppo_pressure
   <<: *ppo_valves
-  n_timesteps: 7000000
+  n_timesteps: 3000000
   learning_rate: lin_3.0e-4
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-2.5)"
   callback: null
