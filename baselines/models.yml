@@ -1,6 +1,7 @@
 # The learned configurations of results/compare (issue 14), trained by `python -m baselines.train_models`
 # into models/<name>/seed<k>/: name -> baselines.train arguments (algo, control, residual, env,
-# timesteps, hp overrides); hyperparameters otherwise from baselines/hyperparams/<algo>.yml.
+# timesteps, hp overrides, init_from: continue another configuration's seeds); hyperparameters otherwise
+# from baselines/hyperparams/<algo>.yml.
 # Budgets: valve-mode PPO, plain and residual, at 6M steps (~7 min per seed alone on the 2-core
 # machine; their first 3M-step seeds were still improving and were extended: constant learning rate, so
 # the extended run is the longer one); the residual pressure policy at 2M, plain PPO in pressure mode at
@@ -17,6 +18,14 @@ residual-fuzzy-pid-valves:
   control: valves
   residual: fuzzy-pid
   timesteps: 6000000
+residual-fuzzy-pid-valves-air:  # a fine-tuning stage: 1M more steps with the air drawn charged (weight 0.2)
+  algo: ppo
+  control: valves
+  residual: fuzzy-pid
+  init_from: residual-fuzzy-pid-valves
+  timesteps: 7000000
+  hp:
+    env_kwargs.reward_weights.air: 0.2
 ppo-pressure:
   algo: ppo
   control: pressure

@@ -10,6 +10,10 @@ interrupted one resumes from its last checkpoint (``--resume``), so the script c
 again until every seed is done. A finished seed whose recorded budget is below the configuration's
 ``timesteps`` is extended: its saved model continues to the new total (allowed only where no schedule
 depends on the total budget, so that the extended run is the run a longer budget would have trained).
+A configuration with ``init_from: OTHER`` continues each finished seed of OTHER to its own ``timesteps``
+with its own settings (a fine-tuning stage, such as a reward with an air weight): the seed folder starts
+as a copy of OTHER's (model, VecNormalize statistics, config.yml, evaluations.npz), so its record
+covers both stages.
 It starts no new run once ``--budget-min`` minutes have passed, and a run still going at the budget's
 end is stopped with SIGTERM, which makes baselines.train write a checkpoint (the next call resumes it).
 """
@@ -32,7 +36,7 @@ from baselines.train_config import OFF_POLICY, split_script_settings
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGURATIONS = Path(__file__).resolve().parent / "models.yml"
 #: Arguments a configuration may set (the rest is baselines.train's defaults and hyperparameter file).
-KEYS = ("algo", "control", "residual", "env", "timesteps", "hp")
+KEYS = ("algo", "control", "residual", "env", "timesteps", "hp", "init_from")
 VERBS = {"new": "training", "interrupted": "resuming", "extend": "extending to the configured budget"}
 
 
@@ -46,6 +50,8 @@ def load_configurations(path: Path = CONFIGURATIONS) -> tuple[dict[str, dict], l
         bad = sorted(set(cfg) - set(KEYS)) if isinstance(cfg, dict) else None
         if bad is None or bad or "algo" not in cfg or "control" not in cfg:
             raise SystemExit(f"error: {path}: {name}: needs algo and control, may set {list(KEYS)}; got {cfg!r}")
+        if cfg.get("init_from") is not None and cfg["init_from"] not in table:
+            raise SystemExit(f"error: {path}: {name}: init_from {cfg['init_from']!r} is not a configuration")
     return table, seeds
 
 
@@ -97,6 +103,20 @@ def checkpoint_final_model(out: Path) -> None:
     shutil.copyfile(out / "model.zip", folder / f"rl_model_{steps}_steps.zip")  # last: a zip marks it complete
 
 
+def start_from(source: Path, out: Path, timesteps: int | None) -> None:
+    """Begin the seed folder ``out`` as a copy of the finished seed ``source`` (not its checkpoints), to be
+    extended to ``timesteps``; SystemExit if ``source`` is not finished or already has that budget."""
+    if status(source) != "finished":
+        raise SystemExit(f"error: {out} starts from {source}, which is not trained yet (train it first)")
+    budget = int(yaml.safe_load((source / "config.yml").read_text())["n_timesteps"])
+    if timesteps is None or timesteps <= budget:
+        raise SystemExit(f"error: {out}: init_from needs timesteps above {source}'s {budget}, got {timesteps!r}")
+    out.mkdir(parents=True)
+    for name in ("evaluations.npz", "vecnormalize.pkl", "model.zip", "config.yml"):  # config.yml last
+        if (source / name).is_file():
+            shutil.copyfile(source / name, out / name)
+
+
 def run(argv: list[str], deadline: float) -> int:
     """Run baselines.train in a subprocess; SIGTERM it at ``deadline`` (it checkpoints and exits)."""
     proc = subprocess.Popen([sys.executable, "-m", "baselines.train", *argv], cwd=ROOT)
@@ -130,6 +150,8 @@ def main(argv=None) -> int:
     for seed in seeds:  # seed-major: every configuration gets its first seeds before any gets its fifth
         for name in names:
             out = Path(args.models).resolve() / name / f"seed{seed}"
+            if table[name].get("init_from") and status(out) == "new":
+                start_from(out.parent.parent / table[name]["init_from"] / out.name, out, table[name].get("timesteps"))
             state = status(out, table[name].get("timesteps"))
             if state == "finished":
                 continue

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -52,6 +53,9 @@ def test_bad_configurations_are_refused(tmp_path):
     path.write_text(yaml.safe_dump({"x": {"algo": "ppo", "control": "valves"}, "seeds": []}))
     with pytest.raises(SystemExit, match="'seeds' must be a non-empty list"):
         train_models.load_configurations(path)
+    path.write_text(yaml.safe_dump({"x": {"algo": "ppo", "control": "valves", "init_from": "y"}, "seeds": [0]}))
+    with pytest.raises(SystemExit, match="init_from 'y' is not a configuration"):
+        train_models.load_configurations(path)
     with pytest.raises(SystemExit, match="unknown configuration"):
         train_models.main(["--configurations", str(_configurations(tmp_path)), "--only", "nope"])
 
@@ -89,3 +93,31 @@ def test_a_larger_budget_extends_a_finished_seed_from_its_saved_model(tmp_path, 
     (out / "config.yml").write_text(yaml.safe_dump(cfg))
     with pytest.raises(SystemExit, match=r"cannot be extended.*\['learning_rate'\]"):
         train_models.checkpoint_final_model(out)
+
+
+def test_init_from_continues_another_configurations_seeds_with_its_own_settings(tmp_path, capsys):
+    """A fine-tuning stage: each seed starts from the other configuration's finished seed and trains on to
+    its own budget with its own hyperparameters; the record (runs, evaluations) covers both stages."""
+    conf, models = _configurations(tmp_path, seeds=(0,)), tmp_path / "models"
+    table = yaml.safe_load(conf.read_text())
+    table["tiny"]["hp"]["learning_rate"] = 3.0e-4
+    hp = {**table["tiny"]["hp"], "env_kwargs.reward_weights.air": 0.5}
+    table["tiny-air"] = {**table["tiny"], "init_from": "tiny", "timesteps": 256, "hp": hp}
+    conf.write_text(yaml.safe_dump(table))
+    args = ["--configurations", str(conf), "--models", str(models), "--only"]
+    with pytest.raises(SystemExit, match="not trained yet"):
+        train_models.main([*args, "tiny-air"])
+    assert train_models.main([*args, "tiny", "tiny-air"]) == 0
+    assert "tiny-air seed 0: extending" in capsys.readouterr().out
+    cfg = yaml.safe_load((models / "tiny-air" / "seed0" / "config.yml").read_text())
+    first = yaml.safe_load((models / "tiny" / "seed0" / "config.yml").read_text())
+    assert cfg["status"] == "finished" and cfg["n_timesteps"] == 256 and first["n_timesteps"] == 128
+    weights = first["env_kwargs"].get("reward_weights", {})
+    assert cfg["env_kwargs"]["reward_weights"] == {**weights, "air": 0.5} and "air" not in weights
+    assert [r["from_timesteps"] for r in cfg["runs"]] == [0, first["num_timesteps"]]
+    with np.load(models / "tiny-air" / "seed0" / "evaluations.npz") as ev:
+        assert ev["timesteps"][0] <= first["num_timesteps"] < ev["timesteps"][-1]
+    table["tiny-air"]["timesteps"] = 64
+    conf.write_text(yaml.safe_dump(table))
+    with pytest.raises(SystemExit, match="init_from needs timesteps above"):
+        train_models.start_from(models / "tiny" / "seed0", tmp_path / "x" / "seed0", 64)
