@@ -96,8 +96,9 @@ class PamArmEnv(gym.Env):
       bounded kernels are flat beyond ~20 deg, where an untrained policy tracks, so a policy that has
       to find the target from there sees almost no slope (plain PPO in pressure mode stayed at ~31 deg
       RMS after 0.75M steps); this term keeps one at every distance and is negligible near the target
-      (3e-4 at 1 deg on both joints, against the kernels' 0.25). With weight 1 the same PPO reached
-      0.15 deg in 2M steps (docs/rl_baselines.md). Bounded in practice by the joint ranges.
+      (6e-4 at 1 deg on both joints, against the kernels' 0.66). With weight 1 the committed plain PPO
+      seeds track at 0.030 deg IQM after 3M steps (docs/rl_baselines.md). Bounded in practice by the
+      joint ranges.
 
     ## Starting State
     The arm rests at the trajectory's start (the paper's (0, 90) deg for every task) with B and C at
